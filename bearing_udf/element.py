@@ -116,6 +116,37 @@ def _ring_body(mbs, marker, mass, inertia, omega, velocity, fit, name):
     return node, ref
 
 
+def _node_seat(mbs, marker):
+    """``(body, node, reference coordinates)`` of the body that carries ``marker`` if a ring can
+    sit rigidly on that body's node: a MarkerBodyRigid at the node of an ObjectRigidBody (centre
+    of mass at its node) on a NodeRigidBodyRxyz whose axes are the marker's as ``NODE_IN_MARKER``
+    maps them (node z = bearing axis).  None where it does not apply; the ring then needs a body
+    and a joint of its own (:func:`_ring_body`)."""
+    m = mbs.GetMarker(marker)
+    if m["markerType"] != "BodyRigid":
+        return None
+    body = mbs.GetObject(m["bodyNumber"])
+    if body["objectType"] != "RigidBody" or np.any(np.asarray(body["centerOfMass"]) != 0.0):
+        return None
+    node = body["nodeNumber"]
+    if mbs.GetNode(node)["nodeType"] != "RigidBodyRxyz":
+        return None
+    A_m = np.reshape(mbs.GetMarkerOutput(marker, _OVT.RotationMatrix, configuration=_REF), (3, 3))
+    A_n = np.reshape(mbs.GetNodeOutput(node, _OVT.RotationMatrix, configuration=_REF), (3, 3))
+    d = np.asarray(mbs.GetMarkerOutput(marker, _OVT.Position, configuration=_REF)) - np.asarray(
+        mbs.GetNodeOutput(node, _OVT.Position, configuration=_REF))
+    if np.max(np.abs(A_m @ NODE_IN_MARKER - A_n)) > 1e-12 or np.max(np.abs(d)) > 1e-12:
+        return None
+    return m["bodyNumber"], node, np.asarray(mbs.GetNode(node)["referenceCoordinates"], float)
+
+
+def _add_ring_mass(mbs, body, mass, inertia):
+    """Add a ring's ``mass`` [kg] and ``inertia`` [kg m^2] (node frame, about the node) to ``body``."""
+    obj = mbs.GetObject(body)
+    mbs.SetObjectParameter(body, "mass", obj["mass"] + mass)
+    mbs.SetObjectParameter(body, "inertia", (np.asarray(obj["inertia"]) + inertia).tolist())
+
+
 LEVELS = ("dynamic", "reduced")
 
 
@@ -135,9 +166,16 @@ def add_bearing(mbs, bearing: Bearing, marker_outer: int, marker_inner: int, ome
     rm = layout.ring_masses(bearing)
     fit = layout.fit_stiffness(bearing) if level == "dynamic" else None
     v = [float(x) for x in velocity]
-    n_o, ref_o = _ring_body(mbs, marker_outer, rm["outer_mass"], rm["outer_inertia"], 0.0, v, fit, f"{name}_outer")
-    n_i, ref_i = _ring_body(mbs, marker_inner, rm["inner_mass"], rm["inner_inertia"], omega_i0, v, fit,
-                            f"{name}_inner")
+    seats = [_node_seat(mbs, mk) for mk in (marker_outer, marker_inner)] if level == "reduced" else [None]
+    if all(seats):       # reduced level on Rxyz body nodes: the rings are part of those bodies
+        for (body, _, _), ring in zip(seats, ("outer", "inner")):
+            _add_ring_mass(mbs, body, rm[f"{ring}_mass"], rm[f"{ring}_inertia"])
+        (_, n_o, ref_o), (_, n_i, ref_i) = seats
+    else:
+        n_o, ref_o = _ring_body(mbs, marker_outer, rm["outer_mass"], rm["outer_inertia"], 0.0, v, fit,
+                                f"{name}_outer")
+        n_i, ref_i = _ring_body(mbs, marker_inner, rm["inner_mass"], rm["inner_inertia"], omega_i0, v, fit,
+                                f"{name}_inner")
     if level == "reduced":
         q0 = qd0 = np.zeros(0)
         nodes = [n_o, n_i]

@@ -36,21 +36,23 @@ import numpy as np  # noqa: E402
 from bearing_udf import kernels, kinematics, layout, reference  # noqa: E402
 from common.runio import write_json  # noqa: E402
 from model import rig  # noqa: E402
-from model.rig_params import LEVEL_STEP, RigScenario  # noqa: E402
+from model.rig_params import LEVEL_INTEGRATOR, LEVEL_STEP, RigScenario  # noqa: E402
 
 N_STATES = 200     # recorded states on which both kernels are timed
 NUMPY_REPEAT = 3   # passes over the states for the numpy kernel
 NUMBA_REPEAT = 200  # passes over the states for the numba kernel
 
 
-def faulty_scenario(level: str, step: float | None = None) -> RigScenario:
-    """Embedded default rig with the outer-ring fault on, at fidelity ``level`` and its step."""
+def faulty_scenario(level: str, step: float | None = None, integrator: str | None = None) -> RigScenario:
+    """Embedded default rig with the outer-ring fault on, at fidelity ``level`` and its step and
+    integrator (or ``step``, ``integrator``)."""
     sc = RigScenario()
     b = sc.bearing
     h = LEVEL_STEP[level] if step is None else step
     return dataclasses.replace(sc, bearing=dataclasses.replace(b, fault=dataclasses.replace(b.fault, enabled=True)),
                                solver=dataclasses.replace(sc.solver, level=level, step=h,
-                                                          record_every=max(1, round(1e-4 / h))))
+                                                          record_every=max(1, round(1e-4 / h)),
+                                                          integrator=integrator or LEVEL_INTEGRATOR[level]))
 
 
 def kernel_evaluations_per_jacobian(f_ode2: float, f_ode2_t: float) -> int:

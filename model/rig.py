@@ -26,7 +26,7 @@ from . import segments
 from .bearing_results import ring_states
 from .divergence import CHECK_INTERVAL, DivergenceError, describe, divergence
 from .recorder import Recorder
-from .rig_params import RigScenario
+from .rig_params import INTEGRATORS, RigScenario
 
 _OVT = exu.OutputVariableType
 _CUR = exu.ConfigurationType.Current
@@ -60,22 +60,28 @@ def build(mbs, sc: RigScenario):
     ground = mbs.AddObject(ObjectGround())
     m_ground = mbs.AddMarker(MarkerBodyRigid(bodyNumber=ground, localPosition=[0, 0, 0]))
 
-    scale = JOURNAL_POLAR_INERTIA / InertiaCylinder(7850.0, 0.2, 0.065, axis=1).Inertia()[1, 1]
-    journal = mbs.CreateRigidBody(inertia=InertiaCylinder(7850.0 * scale, 0.2, 0.065, axis=1),
-                                  referencePosition=[0, 0, 0], initialAngularVelocity=[0, omega_w, 0],
-                                  nodeType=exu.NodeType.RotationEulerParameters, gravity=[0, 0, 0])
-    box_inertia = InertiaCuboid(rig.axlebox_mass / (0.30 * 0.16 * 0.30), [0.30, 0.16, 0.30])
-    box = mbs.CreateRigidBody(inertia=box_inertia, referencePosition=[0, 0, 0],
-                              nodeType=exu.NodeType.RotationEulerParameters, gravity=[0, 0, 0])
-    m_journal = mbs.AddMarker(MarkerBodyRigid(bodyNumber=journal, localPosition=[0, 0, 0]))
-    m_box = mbs.AddMarker(MarkerBodyRigid(bodyNumber=box, localPosition=[0, 0, 0]))
+    # Rxyz nodes with the body z axis along the bearing axis (global y), so that the journal's
+    # spin is the third angle (no singularity however far it turns); the markers carry the
+    # global axes (x longitudinal, y axis, z vertical), as the bearing element expects
+    body_axes = element.NODE_IN_MARKER             # body axes in global (and marker) coordinates
+    seat = np.eye(4)
+    seat[:3, :3] = body_axes.T                     # marker axes in body coordinates
+    scale = JOURNAL_POLAR_INERTIA / InertiaCylinder(7850.0, 0.2, 0.065, axis=2).Inertia()[2, 2]
+    journal = mbs.CreateRigidBody(inertia=InertiaCylinder(7850.0 * scale, 0.2, 0.065, axis=2),
+                                  referencePosition=[0, 0, 0], referenceRotationMatrix=body_axes,
+                                  initialAngularVelocity=[0, omega_w, 0], nodeType=exu.NodeType.RotationRxyz,
+                                  gravity=[0, 0, 0])
+    box_inertia = InertiaCuboid(rig.axlebox_mass / (0.30 * 0.16 * 0.30), [0.30, 0.30, 0.16])
+    box = mbs.CreateRigidBody(inertia=box_inertia, referencePosition=[0, 0, 0], referenceRotationMatrix=body_axes,
+                              nodeType=exu.NodeType.RotationRxyz, gravity=[0, 0, 0])
+    m_journal = mbs.AddMarker(MarkerBodyRigid(bodyNumber=journal, localHT=seat.tolist()))
+    m_box = mbs.AddMarker(MarkerBodyRigid(bodyNumber=box, localHT=seat.tolist()))
 
-    # stiff journal support on node coordinates: translations x, y, z and the Euler parameters
-    # e1, e3 (every rotation with e1 = e3 = 0 is about y, so the spin stays free; no angle
-    # extraction, hence no singularity however far the journal turns)
+    # stiff journal support on node coordinates: translations x, y, z and the first two Rxyz
+    # angles (tilts about the global x and z axes); the third, the spin, stays free
     jn = mbs.GetObject(journal)["nodeNumber"]
     m_fixed = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=mbs.AddNode(NodePointGround()), coordinate=0))
-    for coord, k_c in ((0, 1e10), (1, 1e10), (2, 1e10), (4, 4e8), (6, 4e8)):
+    for coord, k_c in ((0, 1e10), (1, 1e10), (2, 1e10), (3, 1e8), (4, 1e8)):
         m_c = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=jn, coordinate=coord))
         mbs.AddObject(CoordinateSpringDamper(markerNumbers=[m_fixed, m_c], stiffness=k_c, damping=k_c * 1e-5))
     k, kr, c = rig.k_support, rig.k_support_rot, rig.c_support
@@ -97,7 +103,7 @@ def build(mbs, sc: RigScenario):
                                  [0.0, JOURNAL_POLAR_INERTIA * rig.running_speed(t)[1] / rig.wheel_radius, 0.0])
 
     bearing = element.add_bearing(mbs, sc.bearing, m_box, m_journal, omega_w, name="ws1_R", level=sc.solver.level)
-    return dict(journal=journal, box=box, bearing=bearing, omega_w=omega_w, update_loads=update_loads,
+    return dict(journal=journal, box=box, box_marker=m_box, bearing=bearing, omega_w=omega_w, update_loads=update_loads,
                 journal_node=mbs.GetObject(journal)["nodeNumber"], box_node=mbs.GetObject(box)["nodeNumber"])
 
 
@@ -117,7 +123,7 @@ def simulate(sc: RigScenario, end_time: float | None = None, verbose: int | None
     loads_vary_until = (T if sc.rig.ramped else sc.rig.load_ramp) + s.step
     mbs.Assemble()
     box = mbs.GetNodeODE2Index(h["box_node"])
-    rotation = {"A": lambda m: m.GetNodeOutput(h["box_node"], _OVT.RotationMatrix, configuration=_CUR)}
+    rotation = {"A": lambda m: m.GetMarkerOutput(h["box_marker"], _OVT.RotationMatrix, configuration=_CUR)}
     rec = Recorder(mbs, s.record_every * s.step, s.step, el.coordinate_indices(mbs), range(box, box + 3),
                    check=lambda q, qd: divergence(q, qd, el), extras=rotation, name=f"bearing {el.name}",
                    check_every=int(round(CHECK_INTERVAL / s.step)))
@@ -162,7 +168,8 @@ def simulate(sc: RigScenario, end_time: float | None = None, verbose: int | None
 
     t0 = time.perf_counter()
     try:
-        ok = segments.solve(mbs, ss, s.step, T, checkpoint, rec, on_segment=segment_done, on_start=h["update_loads"])
+        ok = segments.solve(mbs, ss, s.step, T, checkpoint, rec, on_segment=segment_done, on_start=h["update_loads"],
+                            solver_type=getattr(exu.DynamicSolverType, INTEGRATORS[s.integrator]))
     finally:
         if progress is not None:
             progress.close()

@@ -48,24 +48,34 @@ class Rig(Validated):
 
 #: fewest recorded samples after the settling time that the statistics and spectra accept
 MIN_SAMPLES = 32
-#: time step [s] of each fidelity level, chosen by the step-halving study of
-#: tests/bearing/test_bearing_rig.py (halving it moves peak loads and fault impulse < 2 %)
+#: time step [s] and integrator of each fidelity level, chosen by the step-halving study of
+#: tests/bearing/test_bearing_rig.py (halving the step moves peak loads and fault impulse < 2 %)
 LEVEL_STEP = {"dynamic": 2e-5, "reduced": 2.5e-5}
+LEVEL_INTEGRATOR = {"dynamic": "generalized_alpha", "reduced": "verlet"}
+#: Exudyn integrator (``exudyn.DynamicSolverType``) of each ``Solver.integrator``
+INTEGRATORS = {"generalized_alpha": "GeneralizedAlpha", "verlet": "VelocityVerlet"}
 
 
 @dataclass(frozen=True)
 class Solver(Validated):
-    """Time integration (Exudyn generalized-alpha) and recording."""
+    """Time integration (Exudyn generalized-alpha or velocity Verlet) and recording."""
 
     level: str = param("dynamic", "-", "bearing fidelity level: every roller dynamic, or reduced (quasi-static "
                        "rollers at the kinematic cage angle, docs/bearing.md)", choices=("dynamic", "reduced"))
-    step: float = param(2e-5, "s", "time step (converged: 2e-5 dynamic, 2.5e-5 reduced)", gt=0, le=1e-3)
+    step: float = param(2e-5, "s", "time step (converged: 2e-5 dynamic, 2.5e-5 reduced with verlet)", gt=0, le=1e-3)
     end_time: float = param(0.8, "s", "simulated time", gt=0)
     settle_time: float = param(0.05, "s", "initial transient excluded from the statistics", ge=0)
     record_every: int = param(5, "-", "record every n-th step", ge=1)
     spectral_radius: float = param(0.8, "-", "generalized-alpha spectral radius at infinity", ge=0, le=1)
+    integrator: str = param("generalized_alpha", "-", "time integration: implicit generalized-alpha with modified "
+                            "Newton, or explicit velocity Verlet (one force evaluation per step; the reduced level "
+                            "only, docs/bearing.md)", choices=tuple(INTEGRATORS))
 
     def check(self):
+        if self.integrator != "generalized_alpha" and self.level != "reduced":
+            fail(self.key("integrator"), self.integrator, "must be 'generalized_alpha' at the dynamic level (its "
+                 "traction slope on the roller spin is a damping of up to 9e5 1/s: an explicit step would have to "
+                 "stay below ~3e-6 s)")
         if self.settle_time >= self.end_time:
             fail(self.key("settle_time"), self.settle_time, f"must be < end_time = {self.end_time} s")
         dt_out = self.step * self.record_every

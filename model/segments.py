@@ -75,14 +75,14 @@ def load(path: Path, fp: str) -> tuple[float, list, dict, dict]:
 
 
 def solve(mbs, ss, step: float, end_time: float, cp: Checkpointing | None, recorder, extra_state=None,
-          on_segment=None, on_start=None) -> bool:
+          on_segment=None, on_start=None, solver_type=exu.DynamicSolverType.GeneralizedAlpha) -> bool:
     """Integrate ``mbs`` (assembled) with settings ``ss`` to ``end_time`` in segments.
 
     ``extra_state``: (get, set) of a dict of float arrays kept in the checkpoint besides the
     system and the recorder; ``on_segment(t)`` runs after each segment (before its checkpoint),
     e.g. to write the results so far; ``on_start(t)`` before each segment, to set what the
-    model takes from the time outside its state (loads set per step).  Returns False if the
-    solver failed or the recorder found a divergence.
+    model takes from the time outside its state (loads set per step); ``solver_type`` Exudyn's
+    integrator.  Returns False if the solver failed or the recorder found a divergence.
     """
     every = cp.every if cp is not None and cp.every > 0 else end_time
     t = 0.0
@@ -104,7 +104,7 @@ def solve(mbs, ss, step: float, end_time: float, cp: Checkpointing | None, recor
         ti.numberOfSteps = max(1, int(round((t_end - t) / step)))
         exu.config.suppressWarnings = t > 0.0  # Exudyn's warnings once per run, not once per segment
         try:
-            ok = mbs.SolveDynamic(ss, solverType=exu.DynamicSolverType.GeneralizedAlpha)
+            ok = mbs.SolveDynamic(ss, solverType=solver_type)
         except (exu.SolverError, exu.exudynCPP.InternalError):   # no convergence, singular matrix
             ok = False
         finally:

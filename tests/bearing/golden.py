@@ -17,16 +17,16 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[2]))
 
 from bearing_udf.params import Bearing, Fault  # noqa: E402
 from model import rig, rig_results  # noqa: E402
-from model.rig_params import LEVEL_STEP, Rig, RigScenario, Solver  # noqa: E402
+from model.rig_params import LEVEL_INTEGRATOR, LEVEL_STEP, Rig, RigScenario, Solver  # noqa: E402
 
 FILE = Path(__file__).with_name("golden_rig.json")
 
 
 def scenario(level: str, faulty: bool, step: float, end_time: float = 0.06) -> RigScenario:
-    """A short rig run: loads ramped over 10 ms, statistics after 20 ms."""
+    """A short rig run with the level's integrator: loads ramped over 10 ms, statistics after 20 ms."""
     return RigScenario(bearing=Bearing(fault=Fault(enabled=faulty)), rig=Rig(load_ramp=0.01),
                        solver=Solver(level=level, step=step, end_time=end_time, settle_time=0.02,
-                                     record_every=max(1, round(1e-4 / step))))
+                                     record_every=max(1, round(1e-4 / step)), integrator=LEVEL_INTEGRATOR[level]))
 
 
 def metrics(sc: RigScenario) -> dict[str, float]:

@@ -5,7 +5,7 @@ from pathlib import Path
 import pytest
 
 from common.config import ConfigError, dumps_toml, from_dict, load_toml, to_dict
-from model.rig_params import LEVEL_STEP, RigScenario
+from model.rig_params import LEVEL_INTEGRATOR, LEVEL_STEP, RigScenario
 
 SCENARIO = Path(__file__).resolve().parents[2] / "scenarios" / "bearing_rig.toml"
 
@@ -38,6 +38,7 @@ def test_shipped_scenario_file_is_the_embedded_default():
 def test_shipped_reduced_scenario_runs_the_reduced_level_at_its_converged_step():
     sc = load_toml(RigScenario, SCENARIO.with_name("bearing_rig_reduced.toml"))
     assert sc.solver.level == "reduced" and sc.solver.step == LEVEL_STEP["reduced"]
+    assert sc.solver.integrator == LEVEL_INTEGRATOR["reduced"]
     assert sc.solver.step * sc.solver.record_every == pytest.approx(1e-4)     # 10 kHz output as the default
     assert sc.bearing == RigScenario().bearing and sc.rig == RigScenario().rig
 
