@@ -3,7 +3,9 @@ case ran with ``[output] solution_period`` > 0).
 
     python runs/replay.py CASE_DIR [--check]
 
-Rebuilds the system from ``CASE_DIR/config.toml`` and opens the viewer (needs a display);
+Rebuilds the system from ``CASE_DIR/config.toml``, gives it the graphics of
+:mod:`model.graphics` and opens the viewer (needs a display; ``runs/render.py --time S`` writes
+a still image of one state without one);
 ``--check`` only loads the file against the rebuilt system and prints what it holds.
 """
 from __future__ import annotations
@@ -36,7 +38,7 @@ def main(argv=None) -> int:
         print(f"[replay] {e}", file=sys.stderr)
         return 2
     SC = exu.SystemContainer()
-    mbs = assemble(SC, sc)[0]
+    mbs, h = assemble(SC, sc)[:2]
     sol = LoadSolutionFile(str(sol_path), safeMode=True, verbose=False)
     n_sys, n_file = mbs.systemData.ODE2Size(), sol["columnsExported"][0]
     if n_file != n_sys:
@@ -46,6 +48,10 @@ def main(argv=None) -> int:
     print(f"[replay] {sol_path}: {t.size} frames from {t[0]:g} to {t[-1]:g} s, {n_file} ODE2 coordinates")
     if not args.check:
         from exudyn.interactive import SolutionViewer
+
+        from model import graphics
+        graphics.add(mbs, h, sc)      # the bodies' shapes and the track (model.graphics)
+        mbs.Assemble()
         SolutionViewer(mbs, sol)
     return 0
 
