@@ -21,16 +21,23 @@ from dataclasses import dataclass
 
 import exudyn as exu
 import numpy as np
-from exudyn.itemInterface import (MarkerBodyRigid, MarkerNodeRigid, NodeGenericODE2, NodeRigidBodyRxyz,
-                                  ObjectConnectorRigidBodySpringDamper, ObjectGenericODE2, ObjectJointGeneric,
-                                  ObjectRigidBody)
+from exudyn.itemInterface import (
+    MarkerBodyRigid,
+    MarkerNodeRigid,
+    NodeGenericODE2,
+    NodeRigidBodyRxyz,
+    ObjectConnectorRigidBodySpringDamper,
+    ObjectGenericODE2,
+    ObjectJointGeneric,
+    ObjectRigidBody,
+)
 from exudyn.rigidBodyUtilities import RotationMatrix2RotXYZ
 
 from . import kernels, layout
 from .params import Bearing
 
 _OVT = exu.OutputVariableType
-_REF = exu.ConfigurationType.Reference
+_REF, _CUR = exu.ConfigurationType.Reference, exu.ConfigurationType.Current
 
 #: columns: ring-node axes (x, y, z) in the marker frame; node z = marker y = bearing axis
 NODE_IN_MARKER = np.array([[1.0, 0.0, 0.0], [0.0, 0.0, 1.0], [0.0, -1.0, 0.0]])
@@ -152,7 +159,7 @@ LEVELS = ("dynamic", "reduced")
 
 def add_bearing(mbs, bearing: Bearing, marker_outer: int, marker_inner: int, omega_i0: float,
                 name: str = "bearing", level: str = "dynamic", velocity=(0.0, 0.0, 0.0),
-                group: "ReducedGroup | None" = None) -> DTRBElement:
+                group: ReducedGroup | None = None) -> DTRBElement:
     """Add one DTRB at fidelity ``level`` (``LEVELS``); rollers start in their pockets, rolling
     without slip at ``omega_i0`` [rad/s]; both rings start with the markers' translational
     ``velocity`` [m/s] (global; a running vehicle's speed).
@@ -193,10 +200,8 @@ def add_bearing(mbs, bearing: Bearing, marker_outer: int, marker_inner: int, ome
     Nr = int(p[layout.N])
     loads, reac = np.zeros((2, 4, Nr)), np.zeros((2, Nr, 13))
 
-    def force(mbs_, t, item, q, q_t):
-        f = np.zeros(n + 12)
-        kernels.coupled_forces(p, ref, np.asarray(q), np.asarray(q_t), f, loads, reac)
-        return f
+    def force(q, q_t, f):
+        kernels.coupled_forces(p, ref, q, q_t, f, loads, reac)
 
     def jacobian(q, q_t, f_ode2, f_ode2_t, J):
         kernels.coupled_jacobian(p, ref, q, q_t, f_ode2, f_ode2_t, J)
@@ -207,13 +212,36 @@ def add_bearing(mbs, bearing: Bearing, marker_outer: int, marker_inner: int, ome
 
 def _generic_object(mbs, nodes, mass_diag, force, jacobian, name):
     """ObjectGenericODE2 on ``nodes``: internal coordinates first (constant diagonal mass
-    ``mass_diag``), then ring nodes (their mass lies in their rigid bodies); sparse mass and
-    Jacobian (``jacobian(q, q_t, f_ode2, f_ode2_t, J)`` fills the dense J)."""
-    m = len(mass_diag) + 6 * (len(nodes) - (1 if len(mass_diag) else 0))
-    J = np.zeros((m, m))
+    ``mass_diag``), then ring nodes (6 coordinates each; their mass lies in their rigid bodies);
+    sparse mass and Jacobian.  ``force(q, q_t, f)`` fills the generalized forces ``f``,
+    ``jacobian(q, q_t, f_ode2, f_ode2_t, J)`` the dense J.
+
+    Both user functions take the object's coordinates from the system's current state, not from
+    their arguments: Exudyn passes those as Python lists, and converting two lists of the dynamic
+    level's 186 values costs more than the compiled kernel itself (they hold the same numbers:
+    tests/bearing/test_bearing_rig.py); the forces go back as a list for the same reason (Exudyn
+    reads a numpy array element by element)."""
+    n_int = len(mass_diag)
+    sizes = [n_int] * (1 if n_int else 0) + [6] * (len(nodes) - (1 if n_int else 0))
+    m = sum(sizes)
+    J, f = np.zeros((m, m)), np.zeros(m)
+    sd = mbs.systemData
+    index: list[np.ndarray] = []       # the object's ODE2 indices, known once the system is assembled
+
+    def state():
+        if not index:
+            index.append(np.concatenate([np.arange(mbs.GetNodeODE2Index(nd), mbs.GetNodeODE2Index(nd) + c)
+                                         for nd, c in zip(nodes, sizes)]))
+        i = index[0]
+        return sd.GetODE2Coordinates(_CUR)[i], sd.GetODE2Coordinates_t(_CUR)[i]
+
+    def force_list(mbs_, t, item, q, q_t):
+        f[:] = 0.0
+        force(*state(), f)
+        return f.tolist()
 
     def sparse_jacobian(mbs_, t, item, q, q_t, f_ode2, f_ode2_t):
-        jacobian(np.asarray(q), np.asarray(q_t), f_ode2, f_ode2_t, J)
+        jacobian(*state(), f_ode2, f_ode2_t, J)
         rows, cols = np.nonzero(J)        # sparse triplets (no zeros): the block is mostly empty
         mc = exu.MatrixContainer()
         mc.SetWithSparseMatrix(np.column_stack([rows, cols, J[rows, cols]]), numberOfRows=m, numberOfColumns=m,
@@ -221,10 +249,10 @@ def _generic_object(mbs, nodes, mass_diag, force, jacobian, name):
         return mc
 
     mass = exu.MatrixContainer()
-    idx = np.arange(len(mass_diag))
+    idx = np.arange(n_int)
     mass.SetWithSparseMatrix(np.column_stack([idx, idx, mass_diag]), numberOfRows=m, numberOfColumns=m,
                              useDenseMatrix=False)
-    return mbs.AddObject(ObjectGenericODE2(nodeNumbers=list(nodes), massMatrix=mass, forceUserFunction=force,
+    return mbs.AddObject(ObjectGenericODE2(nodeNumbers=list(nodes), massMatrix=mass, forceUserFunction=force_list,
                                            jacobianUserFunction=sparse_jacobian, name=name))
 
 
@@ -247,12 +275,9 @@ class ReducedGroup:
             P[b, :len(el.params)] = el.params
         refs = np.array([el.ref for el in self.members])
         loads = np.zeros((len(self.members), 2, 4, Nr.pop()))
-        m = 12 * len(self.members)
 
-        def force(mbs_, t, item, q, q_t):
-            f = np.zeros(m)
-            kernels.group_forces(P, refs, np.asarray(q), np.asarray(q_t), f, loads)
-            return f
+        def force(q, q_t, f):
+            kernels.group_forces(P, refs, q, q_t, f, loads)
 
         def jacobian(q, q_t, f_ode2, f_ode2_t, J):
             kernels.group_jacobian(P, refs, q, q_t, f_ode2, f_ode2_t, J)

@@ -50,7 +50,7 @@ class Rig(Validated):
 MIN_SAMPLES = 32
 #: time step [s] and integrator of each fidelity level, chosen by the step-halving study of
 #: tests/bearing/test_bearing_rig.py (halving the step moves peak loads and fault impulse < 2 %)
-LEVEL_STEP = {"dynamic": 2e-5, "reduced": 2.5e-5}
+LEVEL_STEP = {"dynamic": 2e-5, "reduced": 1e-4 / 3}
 LEVEL_INTEGRATOR = {"dynamic": "generalized_alpha", "reduced": "verlet"}
 #: Exudyn integrator (``exudyn.DynamicSolverType``) of each ``Solver.integrator``
 INTEGRATORS = {"generalized_alpha": "GeneralizedAlpha", "verlet": "VelocityVerlet"}
@@ -62,7 +62,7 @@ class Solver(Validated):
 
     level: str = param("dynamic", "-", "bearing fidelity level: every roller dynamic, or reduced (quasi-static "
                        "rollers at the kinematic cage angle, docs/bearing.md)", choices=("dynamic", "reduced"))
-    step: float = param(2e-5, "s", "time step (converged: 2e-5 dynamic, 2.5e-5 reduced with verlet)", gt=0, le=1e-3)
+    step: float = param(2e-5, "s", "time step (converged: 2e-5 dynamic, 1/30000 reduced with verlet)", gt=0, le=1e-3)
     end_time: float = param(0.8, "s", "simulated time", gt=0)
     settle_time: float = param(0.05, "s", "initial transient excluded from the statistics", ge=0)
     record_every: int = param(5, "-", "record every n-th step", ge=1)

@@ -196,3 +196,41 @@ def test_fault_option_selects_the_faulty_element(tmp_path):
     r = subprocess.run([sys.executable, str(ROOT / "runs" / "bearing_rig.py"), "--fault", "cage", "--out", str(out)],
                        capture_output=True, text=True, timeout=120)
     assert r.returncode == 2 and "invalid choice: 'cage'" in r.stderr
+
+
+@pytest.mark.parametrize("level", list(LEVEL_STEP))
+def test_element_forces_from_the_system_state_equal_those_of_the_coordinates_exudyn_passes(level, monkeypatch):
+    # element._generic_object reads its coordinates from the system's current state instead of
+    # the (slow) list arguments of its user functions: both must hold the same numbers in every
+    # call of the level's integrator, Newton iterations and load ramp included
+    import exudyn as exu
+
+    from bearing_udf import element
+    from model.rig_params import INTEGRATORS, LEVEL_INTEGRATOR
+
+    worst, handles = [], {}
+
+    def spy(**kw):
+        uf = kw["forceUserFunction"]
+
+        def checked(mbs_, t, item, q, q_t):
+            f = uf(mbs_, t, item, q, q_t)
+            exact = handles["bearing"].evaluate(np.asarray(q), np.asarray(q_t))[0]
+            worst.append(float(np.max(np.abs(np.asarray(f) - exact))))
+            return f
+
+        return generic(**{**kw, "forceUserFunction": checked})
+
+    generic = element.ObjectGenericODE2
+    monkeypatch.setattr(element, "ObjectGenericODE2", spy)
+    SC = exu.SystemContainer()
+    mbs = SC.AddSystem()
+    handles.update(rig.build(mbs, golden.scenario(level, True, LEVEL_STEP[level])))
+    mbs.Assemble()
+    handles["update_loads"](0.004)
+    ss = exu.SimulationSettings()
+    ss.timeIntegration.numberOfSteps, ss.timeIntegration.endTime = 100, 100 * LEVEL_STEP[level]
+    ss.timeIntegration.newton.useModifiedNewton = True
+    ss.timeIntegration.verboseMode, ss.solution.file.write = 0, False
+    assert mbs.SolveDynamic(ss, solverType=getattr(exu.DynamicSolverType, INTEGRATORS[LEVEL_INTEGRATOR[level]]))
+    assert len(worst) >= 100 and max(worst) == 0.0
