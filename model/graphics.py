@@ -1,8 +1,9 @@
 """Graphics of the built car and its track, for Exudyn's renderers (SolutionViewer, the headless
 raytracer of ``runs/render.py``), set on the bodies after :func:`model.vehicle.build`.
 
-Every rigid body gets its shape in ``VgraphicsData`` (flexible ``ObjectFFRFreducedOrder`` bodies
-bring their own mesh and are left alone); the track is a ground object with two rails and
+Every rigid body without graphics gets its shape in ``VgraphicsData`` (flexible
+``ObjectFFRFreducedOrder`` bodies bring their own mesh and are left alone, as is a body that its
+maker gave graphics); the track is a ground object with two rails and
 sleepers.  Dimensions come from the scenario (bogie and wheelset places, wheel radius, journal
 span, gearbox lever arms, air-spring height, rail spacing, flange-back distance) and, where the
 dynamics need none, from :class:`Shapes`.  Each shape is written in its body's marker frame at
@@ -138,12 +139,14 @@ def body_shapes(sc, s: Shapes = SHAPES) -> dict[str, list[dict]]:
 
 
 def add(mbs, handles: dict, sc, s: Shapes = SHAPES, x_range=None) -> int:
-    """Set the graphics of every rigid body in ``handles["bodies"]`` (:func:`body_shapes`) and add the
+    """Set the graphics of every rigid body in ``handles["bodies"]`` that has none yet (:func:`body_shapes`;
+    a body made from a mesh may come with its surface) and add the
     track from ``x_range`` [m] (default :func:`track_range`) as a ground object, whose number is returned.
     Call ``mbs.Assemble()`` afterwards (again, if the system was assembled)."""
     shapes = body_shapes(sc, s)
     for name, b in handles["bodies"].items():
-        if mbs.GetObject(b)["objectType"] != "RigidBody":
+        o = mbs.GetObject(b, addGraphicsData=True)
+        if o["objectType"] != "RigidBody" or o["VgraphicsData"]:     # a flexible body, or one drawn by its maker
             continue
         _, R, F = handles["poses"].body[b]
         A = R.T @ F                          # marker frame -> body frame

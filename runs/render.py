@@ -39,31 +39,25 @@ def view_rotation(azimuth: float, elevation: float) -> np.ndarray:
     return Rx @ SIDE_VIEW @ Rz
 
 
-def build(sc, solution=None, time: float | None = None):
-    """The car of ``sc`` with its graphics in a new SystemContainer, assembled: (SC, mbs, handles).
-    With a ``solution`` (``exudyn.utilities.LoadSolutionFile``) the system is the case's own
-    (:func:`model.coupled.assemble`, so that its coordinates fit) and its visualisation state is the
-    row nearest to ``time`` [s] (set as its current state); without, the stiff-joint baseline (the same bodies, built faster)."""
+def build(sc, solution=None, time: float = 0.0):
+    """The system of ``sc`` (:func:`model.coupled.assemble`: the case's own, so that a solution file's
+    coordinates fit) with the graphics of :mod:`model.graphics` in a new SystemContainer, assembled:
+    (SC, mbs, handles).  With a ``solution`` (``exudyn.utilities.LoadSolutionFile``) its row nearest
+    to ``time`` [s] becomes the current state (the renderers draw the current state)."""
     import exudyn as exu
+    from exudyn.utilities import SetSolutionState
 
-    from model import coupled, graphics, vehicle
+    from model import coupled, graphics
 
     SC = exu.SystemContainer()
-    if solution is None:
-        mbs = SC.AddSystem()
-        h = vehicle.build(mbs, sc)
-    else:
-        mbs, h, _ = coupled.assemble(SC, sc)
+    mbs, h, _ = coupled.assemble(SC, sc)
     graphics.add(mbs, h, sc)
     mbs.Assemble()
     if solution is not None:
-        from exudyn.utilities import SetSolutionState
-
         n_sys, n_file = mbs.systemData.ODE2Size(), solution["columnsExported"][0]
         if n_file != n_sys:
             raise ValueError(f"the solution file holds {n_file} ODE2 coordinates, the scenario's system {n_sys}")
         row = int(np.argmin(np.abs(solution["data"][:, 0] - time)))
-        # the renderers draw the current state (they copy it into the visualisation state)
         SetSolutionState(mbs, solution, row, exu.ConfigurationType.Current)
         mbs.systemData.SetTime(float(solution["data"][row, 0]), exu.ConfigurationType.Current)
     return SC, mbs, h
@@ -83,6 +77,7 @@ def frame(SC, mbs, h, sc, size, azimuth: float, elevation: float) -> None:
     vs.general.showSolverInformation = vs.general.showSolutionInformation = vs.general.showSolverTime = False
     vs.general.autoFitScene = False
     vs.view0.scene.drawCoordinateSystem = 0
+    vs.view0.scene.showMeshEdges = False        # a flexible body's mesh: faces only
     vs.view0.window.showComputationInfo = False
     vs.view0.window.renderWindowSize = list(size)
     vs.openGL.light0.position, vs.openGL.light0.diffuse = LIGHT, 0.7
@@ -148,7 +143,7 @@ def main(argv=None) -> int:
     try:
         SC, mbs, h = build(sc, solution, 0.0 if args.time is None else args.time)
     except ValueError as e:
-        print(f"[{NAME}] {args.solution}: {e}", file=sys.stderr)
+        print(f"[{NAME}] {e}" + (f" ({args.solution})" if solution is not None else ""), file=sys.stderr)
         return 2
     frame(SC, mbs, h, sc, args.size, *args.view)
     path = write_png(SC, args.out / "vehicle.png")

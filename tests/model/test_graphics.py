@@ -4,9 +4,11 @@ the renderers draw, in float32: compared to 10 um) is the oracle."""
 import dataclasses
 
 import exudyn as exu
+import exudyn.graphics as gr
 import numpy as np
 import pytest
 from exudyn.itemInterface import ObjectGround
+from exudyn.utilities import RigidBodyInertia
 
 from model import graphics, vehicle
 from model.coupled import CoupledScenario
@@ -19,14 +21,18 @@ TOL = 1e-5      # m: float32 coordinates of points up to 20 m from the origin
 
 @pytest.fixture(scope="module")
 def car():
-    """The default car, built (stiff joints), with graphics, assembled: (sc, mbs, handles, drawn points
-    per object number, the track object)."""
+    """The default car, built (stiff joints), with graphics, assembled, plus two objects graphics.add must
+    leave alone: (sc, mbs, handles, drawn points per object number, the track object, a ground object, a
+    rigid body with its own graphics)."""
     sc = CoupledScenario()
     SC = exu.SystemContainer()
     mbs = SC.AddSystem()
     h = vehicle.build(mbs, sc)
     stand_in = mbs.AddObject(ObjectGround())           # a body that is not an ObjectRigidBody
     h["bodies"]["not_rigid"] = stand_in
+    own = mbs.CreateRigidBody(inertia=RigidBodyInertia(mass=1.0, inertiaTensor=np.eye(3)),   # a rigid body its
+                              graphicsDataList=[gr.Sphere(point=[0.0, 0.0, 0.0], radius=0.1)])  # maker drew
+    h["bodies"]["drawn_by_maker"] = own
     track = graphics.add(mbs, h, sc)
     mbs.Assemble()
     d = SC.renderer.GetGraphicsData()
@@ -36,8 +42,8 @@ def car():
         for n in np.unique(items[items[:, 1] == OBJECT, 2]):
             drawn.setdefault(int(n), []).append(pts[(items[:, 1] == OBJECT) & (items[:, 2] == n)].reshape(-1, 3))
     drawn = {n: np.concatenate(p).astype(float) for n, p in drawn.items()}
-    del h["bodies"]["not_rigid"]
-    return sc, mbs, h, drawn, int(track), int(stand_in)
+    del h["bodies"]["not_rigid"], h["bodies"]["drawn_by_maker"]
+    return sc, mbs, h, drawn, int(track), int(stand_in), int(own)
 
 
 def _frame(h, name):
@@ -52,12 +58,14 @@ def _local(h, name, pts):
 
 
 def test_every_rigid_body_is_drawn_and_others_are_left_alone(car):
-    sc, mbs, h, drawn, track, stand_in = car
+    sc, mbs, h, drawn, track, stand_in, own = car
     assert len(h["bodies"]) == 1 + 2 + 4 * 4
     for name, b in h["bodies"].items():
         assert mbs.GetObject(b, addGraphicsData=True)["VgraphicsData"], name
         assert int(b) in drawn and len(drawn[int(b)]) >= 8, name
     assert not mbs.GetObject(stand_in, addGraphicsData=True)["VgraphicsData"] and stand_in not in drawn
+    kept = mbs.GetObject(own, addGraphicsData=True)["VgraphicsData"]
+    assert [g["type"] for g in kept] == ["Spheres"]                       # the maker's sphere, kept
     assert track in drawn
 
 
@@ -107,7 +115,7 @@ def test_bogies_axleboxes_gearboxes_sit_where_the_layout_puts_them(car):
 
 
 def test_track_rails_under_the_wheels_over_the_whole_run(car):
-    sc, mbs, h, drawn, track, _ = car
+    sc, mbs, h, drawn, track, *_ = car
     p = drawn[track]
     x0, x1 = graphics.track_range(sc)
     assert [p[:, 0].min(), p[:, 0].max()] == pytest.approx([x0, x1], abs=TOL)
