@@ -63,7 +63,7 @@ def build(sc, solution=None, time: float = 0.0):
     return SC, mbs, h
 
 
-def frame(SC, mbs, h, sc, size, azimuth: float, elevation: float) -> None:
+def frame(SC, mbs, h, size, azimuth: float, elevation: float) -> None:
     """Window ``size`` (width, height) [px], camera on the car body's place in the current state,
     zoomed to the car's box (:class:`model.graphics.Shapes`) with 5 % margin, lit by :data:`LIGHT`;
     only the bodies and the track are drawn."""
@@ -145,7 +145,7 @@ def main(argv=None) -> int:
     except ValueError as e:
         print(f"[{NAME}] {e}" + (f" ({args.solution})" if solution is not None else ""), file=sys.stderr)
         return 2
-    frame(SC, mbs, h, sc, args.size, *args.view)
+    frame(SC, mbs, h, args.size, *args.view)
     path = write_png(SC, args.out / "vehicle.png")
     t = mbs.systemData.GetTime()
     print(f"[{NAME}] wrote {path} ({args.size[0]} x {args.size[1]} px, t = {t:g} s)")

@@ -1,7 +1,7 @@
-"""runs/render.py (in this process: Exudyn's raytracer needs no window, so it cannot abort the way
-``renderer.Start()`` does without a display): the command writes a PNG of the requested size that shows something (not one
-colour, the car's colours in it); a replayed solution-file state is the one drawn; a solution
-file of another system is refused."""
+"""runs/render.py, called in this process (Exudyn's raytracer needs no window, so it cannot abort
+the way ``renderer.Start()`` does without a display): the command writes a PNG of the requested
+size that shows something (not one colour, the car's colours in it); a replayed solution-file
+state is the one drawn; a solution file of another system, or none, is refused."""
 import sys
 from pathlib import Path
 
@@ -70,3 +70,10 @@ def test_solution_of_another_system_is_refused(solution):
     other = dict(sol, columnsExported=[sol["columnsExported"][0] + 1] + list(sol["columnsExported"][1:]))
     with pytest.raises(ValueError, match="ODE2 coordinates"):
         render.build(sc, other, time=0.0)
+
+
+def test_missing_solution_file_is_refused_before_building(tmp_path, capsys):
+    (tmp_path / "config.toml").write_text("[bearings]\nmodel = \"joint\"\n")
+    assert render.main(["--config", str(tmp_path / "config.toml"), "--time", "0.1", "--out", str(tmp_path)]) == 2
+    assert "solution.txt does not exist" in capsys.readouterr().err
+    assert not (tmp_path / "vehicle.png").exists()
