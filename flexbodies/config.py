@@ -15,7 +15,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from pathlib import Path
 
-from common.config import Validated, param, section
+from common.config import Validated, fail, param, section
 
 from .material import Material
 
@@ -30,6 +30,12 @@ class BodyConfig(Validated):
     mesh: str = param("", "", "mesh file; empty = the stored default mesh")
     interfaces: str = param("", "", "interfaces TOML; empty = the default interfaces file")
     material: Material = section(Material)
+
+    def check(self):
+        for key in ("mesh", "interfaces"):
+            path = getattr(self, key)
+            if path and not Path(path).is_file():
+                fail(self.key(key), path, "must name an existing file (empty: the default body's)")
 
 
 def load_body(name: str, cfg: BodyConfig = BodyConfig()):

@@ -24,12 +24,18 @@ def _offset(k, d0, f1, what):
     return np.where(k > 0, d0 + np.divide(f1, k, out=np.zeros(3), where=k > 0), 0.0)
 
 
+#: farthest a connector point may lie from the interface of a flexible body it is attached to [m]
+SNAP_DISTANCE = 0.35
+
+
 class Poses:
     """Initial pose of every body and the initial global point of every marker made through :meth:`marker`
-    (the system need not be assembled to place connectors)."""
+    (the system need not be assembled to place connectors).  A flexible body (:meth:`add_flexible`) has markers on
+    its interfaces only: a connector point on it goes to the nearest interface, whose centre becomes the marker's
+    point (the preload offsets then account for the distance)."""
 
     def __init__(self):
-        self.body, self.point = {}, {}
+        self.body, self.point, self.flex = {}, {}, {}
 
     def add(self, body: int, position, rotation=None, marker_frame=None) -> int:
         """Register ``body`` at ``position`` with body ``rotation``; its rigid markers get the global orientation
@@ -38,8 +44,31 @@ class Poses:
         self.body[body] = (np.asarray(position, float), R, R if marker_frame is None else np.asarray(marker_frame, float))
         return body
 
-    def marker(self, mbs, body: int, global_point, rigid: bool = False) -> int:
-        """Marker on ``body`` at a global point of the initial configuration."""
+    def add_flexible(self, handle, position, rotation, centres: dict) -> int:
+        """Register the flexible body of ``handle`` (flexbodies.body.BodyHandle) at ``position`` with ``rotation``;
+        ``centres`` maps its interface names to their centres [m] in the body frame."""
+        R = np.asarray(rotation, float)
+        self.add(handle.obj, position, R)
+        self.flex[handle.obj] = {n: (handle.markers[n], np.asarray(position, float) + R @ c) for n, c in centres.items()}
+        self.point.update(dict(self.flex[handle.obj].values()))
+        return handle.obj
+
+    def interface_marker(self, body: int, global_point, within: float = SNAP_DISTANCE) -> int:
+        """Marker of the interface of flexible ``body`` nearest to ``global_point``; refuses one farther than
+        ``within`` [m], naming the interfaces."""
+        q = np.asarray(global_point, float)
+        name, (m, c) = min(self.flex[body].items(), key=lambda kv: np.linalg.norm(kv[1][1] - q))
+        if np.linalg.norm(c - q) > within:
+            near = {n: round(float(np.linalg.norm(p - q)), 3) for n, (_, p) in self.flex[body].items()}
+            raise ValueError(f"connector point {q.round(3).tolist()} m lies {np.linalg.norm(c - q):.3f} m from the "
+                             f"nearest interface {name!r} of a flexible body (allowed {within} m); distances: {near}")
+        return m
+
+    def marker(self, mbs, body: int, global_point, rigid: bool = False, within: float = SNAP_DISTANCE) -> int:
+        """Marker on ``body`` at a global point of the initial configuration (of a flexible body: its nearest
+        interface within ``within`` [m]; a purely rotational connector may pass ``within = inf``)."""
+        if body in self.flex:
+            return self.interface_marker(body, global_point, within)
         p, R, F = self.body[body]
         local = R.T @ (np.asarray(global_point, float) - p)
         if rigid:
@@ -88,5 +117,5 @@ def add_secondary(mbs, poses: Poses, sec, bogie: int, car: int, xb: float, F_air
             (sec.c_traction, 0.0, 0.0), name=f"traction_link{n}")
     if sec.k_roll > 0:
         p = (xb, 0.0, sec.height)
-        bushing6(mbs, poses, poses.marker(mbs, bogie, p, True), poses.marker(mbs, car, p, True),
+        bushing6(mbs, poses, poses.marker(mbs, bogie, p, True, within=np.inf), poses.marker(mbs, car, p, True),
                  (0.0, 0.0, 0.0, sec.k_roll, 0.0, 0.0), (0.0,) * 6, name=f"antiroll_bar{n}")

@@ -34,7 +34,7 @@ def add_gearbox(mbs, poses, gb, w, ws_body, bogie_body, centre, V0, st, make_bod
     p_link = np.array([x_axle + w.toward * gb.x_link, gb.y_cg, centre[2]])
     spring3(mbs, poses, poses.marker(mbs, bogie_body, p_link), poses.marker(mbs, body, p_link), (0.0, 0.0, gb.k_link),
             (0.0, 0.0, gb.c_link), (0.0, 0.0, st.gearbox_link), name=f"gearbox_link{w.name[2:]}")
-    bushing6(mbs, poses, poses.marker(mbs, bogie_body, p_cg, True), poses.marker(mbs, body, p_cg, True),
+    bushing6(mbs, poses, poses.marker(mbs, bogie_body, p_cg, True, within=np.inf), poses.marker(mbs, body, p_cg, True),
              (0.0, 0.0, 0.0, gb.k_tilt, 0.0, gb.k_tilt), (0.0,) * 6, name=f"gearbox_tilt{w.name[2:]}")
     return body
 
@@ -45,7 +45,7 @@ class SpeedController:
     def __init__(self, mbs, sc, handles):
         v = sc.vehicle
         self.speed, self.tr, self.r0 = sc.speed, sc.traction, v.wheelset.radius
-        self.m_eq = total_mass(v) + 4 * v.wheelset.I_yy / self.r0**2
+        self.m_eq = total_mass(v, handles["masses"]) + 4 * v.wheelset.I_yy / self.r0**2
         self.node = handles["nodes"]["carbody"]
         self.integral, self.t_last, self.torque = 0.0, 0.0, self.feed_forward(0.0)
         self.loads = []   # (load, sign): plain loads whose vector update() sets (no user function per residual)

@@ -26,6 +26,7 @@ from track.rolling import RollingWheelsetsOnTrack, static_contact
 from . import vehicle_statics
 from .suspension import Poses, add_secondary, bushing6
 from .traction import SpeedController, add_gearbox
+from .vehicle_flex import FlexSet, flexible_bodies
 from .vehicle_layout import BEARINGS, SIDES, bogie_x, wheelsets
 from .vehicle_scenario import VehicleScenario
 from .wheelrail_table import contact_table
@@ -110,10 +111,15 @@ def build(mbs, sc: VehicleScenario, bearing="joint", table=None) -> dict:
         raise ValueError(f"bearing = {bearing!r}: must be 'joint', 'revolute' or a callable connect(mbs, name, "
                          "marker_outer, marker_inner, omega0)")
     v, sec, pri = sc.vehicle, sc.vehicle.secondary, sc.vehicle.primary
+    if v.axlebox.flexible and not callable(bearing):
+        raise ValueError(f"bearing = {bearing!r} needs rigid axle-boxes (its markers sit off the bearing centre); "
+                         "with [vehicle.axlebox] flexible = true use a bearing model (model.vehicle_bearings)")
     r0, dw = v.wheelset.radius, v.wheelset.half_journal_span
     V0 = sc.speed.at(0.0)[0]
     tab = contact_table(sc.contact, r0) if table is None else table
-    st = vehicle_statics.solve(v, abs(float(tab.lookup(1, 0.0, 0.0)[1])))
+    flex = FlexSet(sc) if flexible_bodies(v) else None
+    masses = flex.masses() if flex is not None else vehicle_statics.Masses()
+    st = vehicle_statics.solve(v, abs(float(tab.lookup(1, 0.0, 0.0)[1])), masses)
     irr = None
     if sc.irregularity.enabled:
         from track.irregularity import Irregularity
@@ -121,15 +127,18 @@ def build(mbs, sc: VehicleScenario, bearing="joint", table=None) -> dict:
         irr = RailIrregularity.fra(Irregularity(fra_class=i.fra_class, lambda_min=i.lambda_min, lambda_max=i.lambda_max,
                                                 length=i.length, dx=min(0.05, i.lambda_min / 4), seed=i.seed), i.fade_in)
     poses = Poses()
-    h = dict(bodies={}, nodes={}, bearings={}, markers={}, wheelrail=None, statics=st, table=tab, poses=poses,
-             omega0=V0 / r0)
+    h = dict(bodies={}, nodes={}, modal_nodes={}, bearings={}, markers={}, wheelrail=None, statics=st, masses=masses,
+             table=tab, poses=poses, omega0=V0 / r0, flex=flex)
+    flexible = set(flex.names) if flex is not None else set()
     cb = v.carbody
     h["bodies"]["carbody"] = _body(mbs, poses, cb.mass, (cb.I_xx, cb.I_yy, cb.I_zz), (0.0, 0.0, cb.h_cg), V0,
                                    name="carbody")
     bf = v.bogie
     for n, xb in enumerate(bogie_x(v)):
-        h["bodies"][f"bogie{n + 1}"] = _body(mbs, poses, bf.mass, (bf.I_xx, bf.I_yy, bf.I_zz), (xb, 0.0, bf.h_cg), V0,
-                                             name=f"bogie{n + 1}")
+        name = f"bogie{n + 1}"
+        h["bodies"][name] = (flex.add(mbs, poses, name, (xb, 0.0, bf.h_cg), np.eye(3), V0, G_VEC) if name in flexible
+                             else _body(mbs, poses, bf.mass, (bf.I_xx, bf.I_yy, bf.I_zz), (xb, 0.0, bf.h_cg), V0,
+                                        name=name))
     wb, ab = v.wheelset, v.axlebox
     q_tracks = []
     for w in wheelsets(v):
@@ -147,17 +156,23 @@ def build(mbs, sc: VehicleScenario, bearing="joint", table=None) -> dict:
             # a bearing model with clearance and contact compliance says how far its axle-box sits
             # below the journal under the static load (connect.static_drop), so it starts loaded
             drop = getattr(connect, "static_drop", None)
-            F_b = st.primary[(w.name, s)] + ab.mass * vehicle_statics.G_ACC
+            box_name = f"axlebox_{name}"
+            F_b = st.primary[(w.name, s)] + masses.of(v, box_name) * vehicle_statics.G_ACC
             pb = p - R @ np.array([0.0, 0.0, drop(name, F_b) if drop is not None else 0.0])
-            box = _body(mbs, poses, ab.mass, (ab.I_xx, ab.I_yy, ab.I_zz), pb, V0, R, name=f"axlebox_{name}")
-            h["bodies"][f"axlebox_{name}"] = box
+            box = (flex.add(mbs, poses, box_name, pb, R, V0, G_VEC) if box_name in flexible
+                   else _body(mbs, poses, ab.mass, (ab.I_xx, ab.I_yy, ab.I_zz), pb, V0, R, name=box_name))
+            h["bodies"][box_name] = box
             m_out, m_in = poses.marker(mbs, box, pb, rigid=True), poses.marker(mbs, ws, p, rigid=True)
             h["markers"][name] = dict(axlebox=m_out, journal=m_in)
             h["bearings"][name] = connect(mbs, name, m_out, m_in, V0 / r0)
             m_frame = poses.marker(mbs, bogie, (w.x, s * dw, r0), rigid=True)   # design point of the spring
-            bushing6(mbs, poses, m_frame, m_out, (pri.k_x, pri.k_y, pri.k_z) + (pri.k_rot,) * 3,
-                     (pri.c_x, pri.c_y, pri.c_z) + (pri.c_rot,) * 3, (0.0, 0.0, -st.primary[(w.name, s)]),
-                     name=f"primary_{name}")
+            # a flexible axle-box hangs by both arm seats, each spring with half the stiffness and load
+            seats = [poses.flex[box][k][0] for k in ("spring_front", "spring_rear")] if box in poses.flex else [m_out]
+            f = 1.0 / len(seats)
+            for k, m_seat in enumerate(seats):
+                bushing6(mbs, poses, m_frame, m_seat, [f * x for x in (pri.k_x, pri.k_y, pri.k_z, *(pri.k_rot,) * 3)],
+                         [f * x for x in (pri.c_x, pri.c_y, pri.c_z, *(pri.c_rot,) * 3)],
+                         (0.0, 0.0, -f * st.primary[(w.name, s)]), name=f"primary_{name}" + (f"_{k}" if k else ""))
         h["bodies"][f"gearbox{w.name[2:]}"] = add_gearbox(mbs, poses, v.gearbox, w, ws, bogie, centre, V0, st,
                                                          _body)
     names = [w.name for w in wheelsets(v)]
@@ -166,7 +181,12 @@ def build(mbs, sc: VehicleScenario, bearing="joint", table=None) -> dict:
                                              q_tracks, names)
     for n, xb in enumerate(bogie_x(v)):
         add_secondary(mbs, poses, sec, h["bodies"][f"bogie{n + 1}"], h["bodies"]["carbody"], xb, st.air_spring, n + 1)
-    h["nodes"] = {k: mbs.GetObject(b)["nodeNumber"] for k, b in h["bodies"].items()}
+    for k, b in h["bodies"].items():
+        o = mbs.GetObject(b)
+        if "nodeNumbers" in o:          # ObjectFFRFreducedOrder: [rigid reference node, modal coordinates]
+            h["nodes"][k], h["modal_nodes"][k] = o["nodeNumbers"]
+        else:
+            h["nodes"][k] = o["nodeNumber"]
     h["controller"] = SpeedController(mbs, sc, h) if sc.traction.enabled else None
     assert set(h["markers"]) == set(BEARINGS)
     return h

@@ -16,21 +16,26 @@ from dataclasses import dataclass
 
 from common.config import Validated, fail, param, section
 
-_FLEX = "switch to a flexible (ObjectFFRFreducedOrder) body: not available yet, must be false"
+_FLEX = ("the front bogie's {0} as a flexible body (ObjectFFRFreducedOrder, flexbodies' default {0} mesh, options "
+         "in [flexbodies.{0}]); its mass and inertia then come from the mesh")
+_RIGID = "must stay false: {}"
 
 
-class _Body(Validated):
-    """A body that may later be switched to flexible; refuses ``flexible = true`` for now."""
+class _RigidOnly(Validated):
+    """A body that has no flexible variant yet: refuses ``flexible = true``, saying why (``WHY``)."""
+
+    WHY = ""
 
     def check(self):
         if self.flexible:
-            fail(self.key("flexible"), True, "flexible bodies are not available yet in the vehicle model "
-                 "(rigid only); must be false")
+            fail(self.key("flexible"), True, _RIGID.format(self.WHY))
 
 
 @dataclass(frozen=True)
-class CarBody(_Body):
+class CarBody(_RigidOnly):
     """Car body with AW3 payload (rigid)."""
+
+    WHY = "the car body has no FE model (the paper keeps it rigid too)"
 
     mass: float = param(41920.0, "kg", "AW3 car body: tare about 24 t plus 18 t payload, set so that the axle "
                         "load is 14.0 t [assumed, typical B-type]", gt=0)
@@ -41,11 +46,11 @@ class CarBody(_Body):
     h_cg: float = param(1.60, "m", "centre of gravity above the rail top, loaded [assumed, typical metro]", gt=0.5, lt=3)
     half_bogie_distance: float = param(6.3, "m", "half the bogie centre distance 12.6 m [recalled, B-type]",
                                        gt=2, lt=10)
-    flexible: bool = param(False, "-", _FLEX)
+    flexible: bool = param(False, "-", "must be false: " + WHY)
 
 
 @dataclass(frozen=True)
-class BogieFrame(_Body):
+class BogieFrame(Validated):
     """Bogie frame with the two traction motors it carries (rigid)."""
 
     mass: float = param(2900.0, "kg", "frame 1.7 t plus two traction motors of 0.6 t [assumed, motor bogie]", gt=0)
@@ -54,12 +59,15 @@ class BogieFrame(_Body):
     I_zz: float = param(3.0e3, "kg m^2", "yaw inertia [assumed]", gt=0)
     h_cg: float = param(0.60, "m", "centre of gravity above the rail top [assumed]", gt=0.2, lt=1.5)
     half_wheelbase: float = param(1.1, "m", "half the wheelbase 2.2 m [recalled, B-type bogie]", gt=0.8, lt=1.5)
-    flexible: bool = param(False, "-", _FLEX)
+    flexible: bool = param(False, "-", _FLEX.format("frame"))
 
 
 @dataclass(frozen=True)
-class WheelsetBody(_Body):
+class WheelsetBody(_RigidOnly):
     """Motored wheelset with its gear wheel (rigid); the bearings sit at the journal centres."""
+
+    WHY = ("a flexible wheelset needs the wheel-rail connector on its tread markers (track.rolling acts on a "
+           "rigid Rxyz wheelset node); not built yet")
 
     mass: float = param(1500.0, "kg", "wheelset with gear wheel [assumed, motored metro wheelset 1.4-1.6 t]", gt=0)
     I_xx: float = param(800.0, "kg m^2", "roll (and yaw) inertia [assumed]", gt=0)
@@ -67,18 +75,18 @@ class WheelsetBody(_Body):
     radius: float = param(0.42, "m", "nominal rolling radius [paper, Table 2: 420 mm]", "mm", gt=0.3, lt=0.6)
     half_journal_span: float = param(1.0, "m", "lateral distance of a bearing centre from the track centre "
                                      "(journal centres 2.0 m apart) [assumed, typical metro axle]", gt=0.6, lt=1.3)
-    flexible: bool = param(False, "-", _FLEX)
+    flexible: bool = param(False, "-", "must be false: " + WHY)
 
 
 @dataclass(frozen=True)
-class AxleBox(_Body):
+class AxleBox(Validated):
     """Axle-box housing with the outer ring (rigid, 6 DOF, centred on the bearing)."""
 
     mass: float = param(60.0, "kg", "housing with outer ring [assumed, as model.rig_params.Rig.axlebox_mass]", gt=0)
     I_xx: float = param(0.9, "kg m^2", "inertia about x [assumed: cuboid 0.30 x 0.16 x 0.30 m]", gt=0)
     I_yy: float = param(0.9, "kg m^2", "inertia about the axle [assumed]", gt=0)
     I_zz: float = param(0.9, "kg m^2", "inertia about z [assumed]", gt=0)
-    flexible: bool = param(False, "-", _FLEX)
+    flexible: bool = param(False, "-", _FLEX.format("axlebox"))
 
 
 @dataclass(frozen=True)

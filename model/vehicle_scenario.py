@@ -12,6 +12,7 @@ from common.config import Validated, fail, param, section
 from track.masses import TrackMasses
 from track.wheelrail_nb import V_MIN
 
+from .vehicle_flex import FlexBodies
 from .vehicle_params import Vehicle
 
 MAX_ACCELERATION = 3.0  # m/s^2: above any metro traction or service braking
@@ -117,6 +118,7 @@ class VehicleScenario(Validated):
     """Vehicle on track: the car, the moving track masses under each wheelset, contact, irregularity, speed."""
 
     vehicle: Vehicle = section(Vehicle)
+    flexbodies: FlexBodies = section(FlexBodies)
     track: TrackMasses = section(TrackMasses)
     contact: Contact = section(Contact)
     irregularity: Irregularity = section(Irregularity)

@@ -16,6 +16,7 @@ import exudyn as exu
 import numpy as np
 
 from .vehicle import build
+from .vehicle_flex import flexible_bodies
 from .vehicle_layout import WHEELSETS
 from .vehicle_scenario import VehicleScenario
 
@@ -57,6 +58,11 @@ def settings(sc: VehicleScenario, end_time: float, verbose: int = 0) -> exu.Simu
     s.solution.file.write = False
     s.show.computationTime = False
     s.linearSolver.solverType = exu.LinearSolverType.EigenSparse
+    if flexible_bodies(sc.vehicle):
+        # the derivative of a flexible body's marker Jacobians (force times dJ/dq) is differentiated numerically
+        # over all its modal coordinates: about 0.2 s per connector and Jacobian on the frame (82 modes), which
+        # made the Jacobian 98 % of the run; without it Newton converges to the same tolerance
+        s.timeIntegration.newton.numericalDifferentiation.jacobianConnectorDerivative = False
     return s
 
 

@@ -5,13 +5,14 @@ car body (centre of gravity at its centre) on four air springs, m_cb g / 4 each;
 the link carrying m_gb g x_cg / x_link; bogie frame on four equal primary springs at (+-a, +-d_w), a load P at (x, y)
 giving P (1/4 + x x_i / (4 a^2) + y y_i / (4 d_w^2)) to the spring at (x_i, y_i) (rigid plate on four equal
 springs: no twist load by symmetry); wheelset on its two wheel contacts at y = +-y_c by the lever rule.
-Forces [N], upward positive.
+Forces [N], upward positive.  Masses are the parameters' unless a :class:`Masses` says otherwise (a flexible body
+brings its mesh's mass; a flexible frame carries its motors as point masses).
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
-from .vehicle_layout import WHEELSETS, bogie_x, wheelsets
+from .vehicle_layout import BEARINGS, WHEELSETS, bogie_x, wheelsets
 from .vehicle_params import Vehicle
 
 G_ACC = 9.81
@@ -30,9 +31,28 @@ class Statics:
         return sum(self.wheel.values())
 
 
-def total_mass(v: Vehicle) -> float:
-    """Mass of the car [kg] (8 axle-boxes, 4 wheelsets and gearboxes, 2 frames, car body)."""
-    return (v.carbody.mass + 2 * v.bogie.mass + 4 * (v.wheelset.mass + v.gearbox.mass + 2 * v.axlebox.mass))
+@dataclass(frozen=True)
+class Masses:
+    """Masses [kg] that differ from the parameters: ``body`` maps body names (bogie<n>, ws<i>, axlebox_ws<i>_<L|R>)
+    to their mass; ``on_frame`` maps a bogie index (0, 1) to point masses (m [kg], x [m], y [m]) it carries,
+    relative to its centre."""
+
+    body: dict = field(default_factory=dict)
+    on_frame: dict = field(default_factory=dict)
+
+    def of(self, v: Vehicle, name: str) -> float:
+        """Mass [kg] of body ``name`` (without the point masses on a frame)."""
+        if name in self.body:
+            return self.body[name]
+        kind = "bogie" if name.startswith("bogie") else "axlebox" if name.startswith("axlebox") else "wheelset"
+        return getattr(v, kind).mass
+
+
+def total_mass(v: Vehicle, masses: Masses = Masses()) -> float:
+    """Mass of the car [kg] (8 axle-boxes, 4 wheelsets and gearboxes, 2 frames with what they carry, car body)."""
+    names = ["bogie1", "bogie2", *WHEELSETS, *(f"axlebox_{b}" for b in BEARINGS)]
+    carried = sum(m for pts in masses.on_frame.values() for m, _, _ in pts)
+    return v.carbody.mass + 4 * v.gearbox.mass + sum(masses.of(v, n) for n in names) + carried
 
 
 def axle_load(v: Vehicle) -> float:
@@ -40,7 +60,7 @@ def axle_load(v: Vehicle) -> float:
     return total_mass(v) / 4
 
 
-def solve(v: Vehicle, y_contact: float) -> Statics:
+def solve(v: Vehicle, y_contact: float, masses: Masses = Masses()) -> Statics:
     """Load path for wheel contacts at y = +-y_contact [m] (module doc)."""
     g, gb = G_ACC, v.gearbox
     F_air = v.carbody.mass * g / 4
@@ -52,7 +72,8 @@ def solve(v: Vehicle, y_contact: float) -> Statics:
     xb = bogie_x(v)
     places = wheelsets(v)
     for n in range(2):
-        loads = [(2 * F_air + v.bogie.mass * g, 0.0, 0.0)]          # air springs (symmetric) and frame weight
+        loads = [(2 * F_air + masses.of(v, f"bogie{n + 1}") * g, 0.0, 0.0)]   # air springs (symmetric), frame
+        loads += [(m * g, x, y) for m, x, y in masses.on_frame.get(n, ())]
         for w in places:
             if w.bogie == n:
                 loads.append((F_link, w.x - xb[n] + w.toward * gb.x_link, gb.y_cg))
@@ -64,8 +85,9 @@ def solve(v: Vehicle, y_contact: float) -> Statics:
                 primary[(w.name, s)] = sum(P * (0.25 + x * xi / (4 * a * a) + y * s * dw / (4 * dw * dw))
                                            for P, x, y in loads)
     for w in places:
-        pts = [(primary[(w.name, s)] + v.axlebox.mass * g, s * dw) for s in (1, -1)]
-        pts += [(v.wheelset.mass * g, 0.0), (F_gax, gb.y_cg)]
+        pts = [(primary[(w.name, s)] + masses.of(v, f"axlebox_{w.name}_{'L' if s > 0 else 'R'}") * g, s * dw)
+               for s in (1, -1)]
+        pts += [(masses.of(v, w.name) * g, 0.0), (F_gax, gb.y_cg)]
         for s in (1, -1):
             wheel[(w.name, s)] = sum(P * (0.5 + s * y / (2 * y_contact)) for P, y in pts)
     assert {k for k, _ in wheel} == set(WHEELSETS)

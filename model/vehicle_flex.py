@@ -1,0 +1,115 @@
+"""The front bogie's flexible bodies: its frame and its four axle-boxes as ObjectFFRFreducedOrder bodies from
+:mod:`flexbodies` (the reference paper, sec. 2.2), switched on by ``[vehicle.bogie] flexible`` and
+``[vehicle.axlebox] flexible``; each body's reduction options in ``[flexbodies.frame]`` / ``[flexbodies.axlebox]``
+(:class:`flexbodies.config.BodyConfig`; its ``flexible = false`` gives the same mesh body rigid, for like-for-like
+comparisons).
+
+A flexible body has its mesh's mass and inertia (statics and preloads follow them, :class:`FlexSet.masses`).  The
+flexible frame carries the two traction motors that the rigid frame's mass includes as rigid point masses joined to
+its ``motor_*`` interfaces.  Connectors go to the nearest interface (:meth:`model.suspension.Poses.marker`).  A
+flexible axle-box hangs on the frame by two primary springs, one at each arm seat, each with half the primary
+stiffness, damping and preload; its bearing acts on the ``bearing_seat`` interface.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from exudyn.itemInterface import MarkerBodyRigid, ObjectJointGeneric
+
+from common.config import Validated, param, section
+from flexbodies.config import BodyConfig
+
+from .vehicle_layout import BEARINGS
+from .vehicle_statics import Masses
+
+FRONT_WHEELSETS = ("ws1", "ws2")
+
+
+@dataclass(frozen=True)
+class FlexBodies(Validated):
+    """Reduction options of the front bogie's flexible bodies and what the flexible frame carries."""
+
+    frame: BodyConfig = section(BodyConfig)
+    axlebox: BodyConfig = section(BodyConfig)
+    motor_mass: float = param(558.5, "kg", "each of the two traction motors a flexible frame carries at its motor "
+                              "mounts (the rigid frame's 2900 kg less the frame mesh's 1783 kg, halved)", ge=0)
+    damping_ratio: float = param(0.02, "-", "modal damping ratio at each body's cut-off frequency "
+                                 "(stiffness-proportional: lower modes get proportionally less) [assumed]",
+                                 ge=0, lt=1)
+
+
+def flexible_bodies(v) -> tuple[str, ...]:
+    """Names of the bodies that come from :mod:`flexbodies` in vehicle ``v`` (model.vehicle_params.Vehicle)."""
+    names = ("bogie1",) if v.bogie.flexible else ()
+    if v.axlebox.flexible:
+        names += tuple(f"axlebox_{b}" for b in BEARINGS if b[:3] in FRONT_WHEELSETS)
+    return names
+
+
+class FlexSet:
+    """The reduced bodies of one vehicle (loaded once, from the flexbodies cache) and how to place them."""
+
+    def __init__(self, sc):
+        from flexbodies.config import load_body
+
+        self.cfg: FlexBodies = sc.flexbodies
+        self.names = flexible_bodies(sc.vehicle)
+        kinds = {"frame"} if "bogie1" in self.names else set()
+        kinds |= {"axlebox"} if any(n.startswith("axlebox") for n in self.names) else set()
+        self.body = {k: load_body(k, getattr(self.cfg, k)) for k in sorted(kinds)}
+
+    def kind(self, name: str) -> str:
+        return "frame" if name.startswith("bogie") else "axlebox"
+
+    def centres(self, kind: str) -> dict:
+        from flexbodies.body import interface_centres
+        return interface_centres(self.body[kind])
+
+    def masses(self) -> Masses:
+        """Mesh masses of the flexible bodies and the motors on a flexible frame (for the statics)."""
+        from flexbodies.fe import mass_properties
+
+        m = {n: mass_properties(self.body[self.kind(n)].fe)[0] for n in self.names}
+        on_frame = {}
+        if "bogie1" in self.names:
+            c = self.centres("frame")
+            on_frame[0] = [(self.cfg.motor_mass, float(c[k][0]), float(c[k][1])) for k in ("motor_front", "motor_rear")]
+        return Masses(m, on_frame)
+
+    def add(self, mbs, poses, name: str, anchor, rotation, V0: float, gravity) -> int:
+        """Add flexible body ``name`` with its first interface's centre (the frame: its body origin) at the global
+        point ``anchor`` [m], orientation ``rotation``, speed V0 [m/s] along x; returns its body number."""
+        from flexbodies.body import make_body
+
+        kind = self.kind(name)
+        body, cfg = self.body[kind], getattr(self.cfg, kind)
+        R = np.asarray(rotation, float)
+        c = self.centres(kind)
+        origin = np.asarray(anchor, float) - (R @ c[body.names[0]] if kind == "axlebox" else 0.0)
+        f_top = cfg.fmax if cfg.fmax > 0 else {"frame": 300.0, "axlebox": 3000.0}[kind]
+        beta = 2.0 * self.cfg.damping_ratio / (2.0 * np.pi * f_top)
+        h = make_body(mbs, body, cfg.flexible, name, position=origin, rotation=R, velocity=(V0, 0.0, 0.0),
+                      gravity=gravity, stiffness_damping=beta)
+        poses.add_flexible(h, origin, R, c)
+        if kind == "frame":
+            self._motors(mbs, poses, h, origin, R, V0, gravity)
+        return h.obj
+
+    def _motors(self, mbs, poses, h, origin, R, V0, gravity) -> None:
+        """The traction motors: rigid point masses (cuboid inertia 0.5 x 0.5 x 0.5 m) joined to the motor mounts."""
+        import exudyn as exu
+        from exudyn.utilities import InertiaCuboid
+
+        m = self.cfg.motor_mass
+        if m == 0:
+            return
+        for n, c in self.centres("frame").items():
+            if not n.startswith("motor"):
+                continue
+            p = origin + R @ c
+            b = mbs.CreateRigidBody(inertia=InertiaCuboid(m / 0.125, [0.5, 0.5, 0.5]), referencePosition=list(p),
+                                    referenceRotationMatrix=R.tolist(), initialVelocity=[V0, 0.0, 0.0],
+                                    gravity=list(gravity), nodeType=exu.NodeType.RotationRxyz, name=f"{h.name}_{n}")
+            mbs.AddObject(ObjectJointGeneric(markerNumbers=[h.markers[n], mbs.AddMarker(MarkerBodyRigid(bodyNumber=b))],
+                                             constrainedAxes=[1] * 6, name=f"{h.name}_{n}_mount"))

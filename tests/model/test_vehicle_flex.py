@@ -1,0 +1,96 @@
+"""The front bogie's flexible bodies in the vehicle (issue 6; model.vehicle_flex).
+
+References: the wheel loads of the car standing on the track with a flexible frame against the hand calculation of
+tests/model/test_vehicle_static.py, extended by the frame mesh's mass and the two motors it carries at their mounts
+(moment balances, independent of model.vehicle_statics); the connector-placement rule (nearest interface, refused
+beyond model.suspension.SNAP_DISTANCE).
+"""
+import numpy as np
+import pytest
+
+from common.config import from_dict
+from model.suspension import SNAP_DISTANCE, Poses
+from model.vehicle_layout import BEARINGS
+from model.vehicle_scenario import VehicleScenario
+from model.vehicle_sim import simulate
+
+G = 9.81
+
+
+def hand_wheel_loads(v, y_c, frame_mass, motors):
+    """Q per wheel [N], BEARINGS order: bogie 1's frame has mass ``frame_mass`` [kg] and carries point masses
+    ``motors`` [(m, x, y)] relative to its centre; bogie 2 is the parameters' rigid frame."""
+    gb, a, dw = v.gearbox, v.bogie.half_wheelbase, v.wheelset.half_journal_span
+    F_link = gb.mass * G * gb.x_cg / gb.x_link
+    F_axle = gb.mass * G - F_link
+    loads = []
+    for n in (0, 1):
+        extra = motors if n == 0 else []
+        m_f = frame_mass if n == 0 else v.bogie.mass
+        links = [(+a - gb.x_link, gb.y_cg), (-a + gb.x_link, gb.y_cg)]
+        P = v.carbody.mass * G / 2 + m_f * G + 2 * F_link + sum(m * G for m, _, _ in extra)
+        M_pitch = sum(F_link * x for x, _ in links) + sum(m * G * x for m, x, _ in extra)
+        M_roll = sum(F_link * y for _, y in links) + sum(m * G * y for m, _, y in extra)
+        for x_axle in (+a, -a):
+            P_axle = P / 2 + M_pitch * np.sign(x_axle) / (2 * a)
+            P_L = P_axle / 2 + (M_roll / 2) / (2 * dw)
+            P_R = P_axle / 2 - (M_roll / 2) / (2 * dw)
+            W = [(P_L + v.axlebox.mass * G, dw), (P_R + v.axlebox.mass * G, -dw), (v.wheelset.mass * G, 0.0),
+                 (F_axle, gb.y_cg)]
+            Q_L = sum(F * (y + y_c) for F, y in W) / (2 * y_c)
+            loads += [Q_L, sum(F for F, _ in W) - Q_L]
+    return np.array(loads)
+
+
+@pytest.fixture(scope="module")
+def standing_flexible():
+    sc = from_dict(VehicleScenario, {"speed": {"speeds_kmh": [0.0]}, "traction": {"enabled": False},
+                                     "solver": {"step": 1e-3}, "vehicle": {"bogie": {"flexible": True}}})
+    rec = simulate(sc, end_time=0.3, record_every=5)
+    return sc, rec
+
+
+def test_flexible_frame_wheel_loads_match_the_hand_calculation(standing_flexible):
+    from flexbodies.body import interface_centres
+    from flexbodies.config import load_body
+    from flexbodies.fe import mass_properties
+    from model.wheelrail_table import contact_table
+
+    sc, rec = standing_flexible
+    frame = load_body("frame", sc.flexbodies.frame)
+    m_f = mass_properties(frame.fe)[0]
+    c = interface_centres(frame)
+    motors = [(sc.flexbodies.motor_mass, c[k][0], c[k][1]) for k in ("motor_front", "motor_rear")]
+    y_c = abs(float(contact_table(sc.contact, sc.vehicle.wheelset.radius).lookup(1, 0.0, 0.0)[1]))
+    Q = rec.Q[rec.t >= 0.2].mean(axis=0)
+    ref = hand_wheel_loads(sc.vehicle, y_c, m_f, motors)
+    assert rec.contact_status == 0
+    assert abs(m_f - 1783.1) < 0.5                          # docs/flexbodies.md: the frame mesh's mass
+    err = Q / ref - 1
+    # rear bogie (rigid): as tight as the rigid car (0.02 % measured); front bogie: the frame mesh's interface
+    # centres lie up to 16 mm off the design points (primary_rear at x = -1.084 m instead of -1.1 m, the secondary
+    # seats at y = +0.942 / -0.988 m), which shifts the load split by about 1 % (measured: -0.21, -0.88, +1.09,
+    # +0.42 %); the hand calculation uses the design geometry
+    assert np.all(np.abs(err[4:]) < 1e-3), dict(zip(BEARINGS, np.round(err * 100, 3)))
+    assert np.all(np.abs(err[:4]) < 0.015), dict(zip(BEARINGS, np.round(err * 100, 3)))
+    assert Q.sum() == pytest.approx(ref.sum(), rel=2e-3)
+    # the motors sit left (+y) on the flexible frame: its left wheels carry more than with the rigid frame's
+    # centred mass, the rear bogie is unchanged
+    rigid = hand_wheel_loads(sc.vehicle, y_c, sc.vehicle.bogie.mass, [])
+    assert Q[0] - Q[1] > rigid[0] - rigid[1] + 1e3
+
+
+class _Handle:
+    obj, markers = 7, {"near": 11, "far": 12}
+
+
+def test_connectors_go_to_the_nearest_interface_and_far_points_are_refused():
+    poses = Poses()
+    poses.add_flexible(_Handle(), (1.0, 0.0, 0.5), np.eye(3), {"near": np.array([0.0, 0.9, 0.0]),
+                                                               "far": np.array([0.0, -0.9, 0.0])})
+    assert poses.marker(None, 7, (1.05, 0.8, 0.5)) == 11
+    assert np.allclose(poses.point[11], (1.0, 0.9, 0.5))      # the marker's point is the interface centre
+    with pytest.raises(ValueError, match=r"lies 0\.6\d+ m from the nearest interface 'near'.*allowed 0\.35"):
+        poses.marker(None, 7, (1.0, 0.3, 0.5))
+    assert poses.marker(None, 7, (1.0, 0.3, 0.5), within=np.inf) == 11
+    assert SNAP_DISTANCE == 0.35
