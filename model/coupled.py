@@ -112,7 +112,13 @@ def simulate(sc: CoupledScenario, end_time: float | None = None, checkpoint: seg
         slices[name] = slice(n, n + i.size)
         n += i.size
     boxes = [h["nodes"][f"axlebox_{b}"] for b in BEARINGS]
-    a_idx = np.concatenate([np.arange(mbs.GetNodeODE2Index(b), mbs.GetNodeODE2Index(b) + 3) for b in boxes])
+    a_idx = [np.arange(mbs.GetNodeODE2Index(b), mbs.GetNodeODE2Index(b) + 3) for b in boxes]
+    # a flexible axle-box is read at its sensor (model.vehicle_flex.SENSOR): its modal accelerations too
+    modal = {k: h["modal_nodes"][f"axlebox_{b}"] for k, b in enumerate(BEARINGS) if f"axlebox_{b}" in h["modal_nodes"]}
+    phi_s = h["flex"].sensor_modes() if modal else None
+    for k, node in modal.items():
+        a_idx.append(np.arange(mbs.GetNodeODE2Index(node), mbs.GetNodeODE2Index(node) + phi_s.shape[1]))
+    a_idx = np.concatenate(a_idx)
     wr, ctrl = h["wheelrail"], h["controller"]
 
     def check(q, qd):
@@ -152,7 +158,10 @@ def simulate(sc: CoupledScenario, end_time: float | None = None, checkpoint: seg
         out = rec.take() if take else rec.arrays()
         nt = len(out["t"])
         A = out["A"].reshape(nt, 8, 3, 3)
-        acc = np.einsum("nbji,nbj->nbi", A, out["acc"].reshape(nt, 8, 3))
+        a = np.reshape(out["acc"], (nt, -1))
+        acc = np.einsum("nbji,nbj->nbi", A, a[:, :24].reshape(nt, 8, 3))
+        for j, k in enumerate(modal):          # in the body frame the flexible part is Phi_s q_ddot
+            acc[:, k] += a[:, 24 + j * phi_s.shape[1]:24 + (j + 1) * phi_s.shape[1]] @ phi_s.T
         wheel = out["wheel"].reshape(nt, 8, 2)
         q, qd = (np.reshape(out[k], (nt, n)) for k in ("q", "qd"))
         return CoupledRecord(out["t"], q, qd, slices, els, acc, wheel[..., 0], wheel[..., 1],

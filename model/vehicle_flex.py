@@ -24,6 +24,9 @@ from .vehicle_layout import BEARINGS
 from .vehicle_statics import Masses
 
 FRONT_WHEELSETS = ("ws1", "ws2")
+#: where a flexible axle-box's acceleration is read [m, body frame]: the top of the housing above the bearing
+#: (flexbodies.geometry.AxleBox r_out = 0.16 m), where an accelerometer sits on a metro axle-box
+SENSOR = (0.0, 0.0, 0.16)
 
 
 @dataclass(frozen=True)
@@ -76,6 +79,13 @@ class FlexSet:
             c = self.centres("frame")
             on_frame[0] = [(self.cfg.motor_mass, float(c[k][0]), float(c[k][1])) for k in ("motor_front", "motor_rear")]
         return Masses(m, on_frame)
+
+    def sensor_modes(self, point=SENSOR) -> np.ndarray:
+        """Rows (3, modes) of the axle-box's mode basis at the mesh node nearest to ``point`` [m] (body frame): a
+        sensor there reads a_node + A Phi_s q_ddot (the rotation terms of the floating frame neglected)."""
+        b = self.body["axlebox"]
+        k = int(np.argmin(np.linalg.norm(b.fe.nodes - np.asarray(point), axis=1)))
+        return b.modes[3 * k:3 * k + 3]
 
     def add(self, mbs, poses, name: str, anchor, rotation, V0: float, gravity) -> int:
         """Add flexible body ``name`` with its first interface's centre (the frame: its body origin) at the global

@@ -94,3 +94,46 @@ def test_connectors_go_to_the_nearest_interface_and_far_points_are_refused():
         poses.marker(None, 7, (1.0, 0.3, 0.5))
     assert poses.marker(None, 7, (1.0, 0.3, 0.5), within=np.inf) == 11
     assert SNAP_DISTANCE == 0.35
+
+
+def _coupled(flexible: bool, end_time: float = 0.012):
+    """verify_theory's car (60 km/h, smooth track, DTRBs) with the front axle-boxes from the flexbodies mesh,
+    flexible or as the same mesh body rigid."""
+    import dataclasses
+
+    from common.config import load_toml
+    from model.coupled import CoupledScenario, simulate
+
+    sc = load_toml(CoupledScenario, "scenarios/verify_theory.toml")
+    v = dataclasses.replace(sc.vehicle, axlebox=dataclasses.replace(sc.vehicle.axlebox, flexible=True))
+    fb = dataclasses.replace(sc.flexbodies, axlebox=dataclasses.replace(sc.flexbodies.axlebox, flexible=flexible))
+    return simulate(dataclasses.replace(sc, vehicle=v, flexbodies=fb), end_time=end_time)
+
+
+@pytest.fixture(scope="module")
+def flexible_and_rigid_boxes():
+    return _coupled(True), _coupled(False)
+
+
+def _band(rec, k, lo, hi, t0=0.004):
+    """RMS [m/s^2] of axle-box k's vertical acceleration between lo and hi [Hz] after t0 [s] (Parseval)."""
+    sel = rec.t >= t0
+    x = rec.axlebox_acc[sel, k, 2] - rec.axlebox_acc[sel, k, 2].mean()
+    X = np.fft.rfft(x)
+    f = np.fft.rfftfreq(len(x), rec.t[1] - rec.t[0])
+    return np.sqrt(2 * np.sum(np.abs(X[(f >= lo) & (f < hi)]) ** 2)) / len(x)
+
+
+def test_flexible_axleboxes_keep_the_loads_and_add_vibration_at_their_modes(flexible_and_rigid_boxes):
+    """Issue 6: the flexible bodies change the axle-box acceleration above their first flexible modes (the
+    axle-box's lowest, 2.65 kHz free-free; docs/flexbodies.md) and leave the quasi-static loads unchanged."""
+    flex, rigid = flexible_and_rigid_boxes
+    late = flex.t >= 0.006
+    N_f, N_r = flex.wheel_N[late].mean(axis=0), rigid.wheel_N[late].mean(axis=0)
+    assert np.all(np.abs(N_f / N_r - 1) < 1e-3), N_f / N_r - 1
+    # around the housing's mode (2-3.5 kHz), front bogie: the boxes on reduced bearings (ws1_L, ws1_R, ws2_L) gain
+    # far more than 5x; ws2_R, whose dynamic bearing excites the band itself, measured 1.5x
+    ratio = [_band(flex, k, 2000.0, 3500.0) / _band(rigid, k, 2000.0, 3500.0) for k in range(4)]
+    assert min(ratio[:3]) > 5 and ratio[3] > 1.2, ratio
+    for k in range(4, 8):                                # rear bogie: rigid parameter axle-boxes in both runs
+        assert _band(flex, k, 2000.0, 3500.0) == pytest.approx(_band(rigid, k, 2000.0, 3500.0), rel=0.2), k
