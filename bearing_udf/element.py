@@ -224,7 +224,7 @@ def _generic_object(mbs, nodes, mass_diag, force, jacobian, name):
     n_int = len(mass_diag)
     sizes = [n_int] * (1 if n_int else 0) + [6] * (len(nodes) - (1 if n_int else 0))
     m = sum(sizes)
-    J, f = np.zeros((m, m)), np.zeros(m)
+    J, f, T = np.zeros((m, m)), np.zeros(m), np.zeros((m * m, 3))
     sd = mbs.systemData
     index: list[np.ndarray] = []       # the object's ODE2 indices, known once the system is assembled
 
@@ -242,10 +242,9 @@ def _generic_object(mbs, nodes, mass_diag, force, jacobian, name):
 
     def sparse_jacobian(mbs_, t, item, q, q_t, f_ode2, f_ode2_t):
         jacobian(*state(), f_ode2, f_ode2_t, J)
-        rows, cols = np.nonzero(J)        # sparse triplets (no zeros): the block is mostly empty
+        k = kernels.triplets(J, T)         # sparse triplets (no zeros): the block is mostly empty
         mc = exu.MatrixContainer()
-        mc.SetWithSparseMatrix(np.column_stack([rows, cols, J[rows, cols]]), numberOfRows=m, numberOfColumns=m,
-                               useDenseMatrix=False)
+        mc.SetWithSparseMatrix(T[:k], numberOfRows=m, numberOfColumns=m, useDenseMatrix=False)
         return mc
 
     mass = exu.MatrixContainer()

@@ -455,6 +455,19 @@ def coupled_jacobian(p, ref, q, qd, f_ode2, f_ode2_t, J):
 
 
 @numba.njit(cache=True)
+def triplets(J, out):
+    """The non-zero entries of the dense matrix ``J`` as rows ``(row, column, value)`` of ``out``
+    (at least J.size x 3), row by row; returns their number."""
+    k = 0
+    for i in range(J.shape[0]):
+        for j in range(J.shape[1]):
+            if J[i, j] != 0.0:
+                out[k, 0], out[k, 1], out[k, 2] = i, j, J[i, j]
+                k += 1
+    return k
+
+
+@numba.njit(cache=True)
 def group_forces(P, refs, q, qd, f, loads):
     """:func:`coupled_forces` of several reduced-level bearings side by side (one call for all):
     bearing b has parameters ``P[b]`` (zero-padded), ring references ``refs[b]`` and the ring

@@ -5,9 +5,10 @@ Figures (issue 2, "Benchmark"), all in wall seconds per simulated second unless 
 * ``dynamic_s_per_s``: the faulty rig (``model.rig.simulate``) at the dynamic level, solver
   time only (``RigRecord.wall_time``); ``dynamic_total_s_per_s`` times the whole ``simulate``
   call (model build, assembly, solver, post-processing).
-* ``reduced_s_per_s``: the same at the reduced level; each level at its converged step
-  (``model.rig_params.LEVEL_STEP``); ``reduced_coarse_s_per_s`` at 1e-4 s, where the loads of a
-  healthy bearing are converged (0.1 %) but the fault impulse is not (6 %).
+* ``reduced_s_per_s``: the same at the reduced level; each level at its converged step and
+  integrator (``model.rig_params.LEVEL_STEP``, ``LEVEL_INTEGRATOR``: generalized-alpha at the
+  dynamic level, explicit velocity Verlet at the reduced one); ``reduced_implicit_s_per_s`` the
+  reduced level with generalized-alpha at 2.5e-5 s, its converged step with that integrator.
 * ``numba_kernel_us``, ``numpy_kernel_us``, ``kernel_speedup``: ``kernels.bearing_forces``
   against ``reference.bearing_forces`` on the same recorded states of the dynamic run;
   ``numpy_reference_s_per_s``: the dynamic run with every kernel evaluation costed at the numpy time.
@@ -41,6 +42,7 @@ from model.rig_params import LEVEL_INTEGRATOR, LEVEL_STEP, RigScenario  # noqa: 
 N_STATES = 200     # recorded states on which both kernels are timed
 NUMPY_REPEAT = 3   # passes over the states for the numpy kernel
 NUMBA_REPEAT = 200  # passes over the states for the numba kernel
+IMPLICIT_REDUCED_STEP = 2.5e-5  # s: converged step of the reduced level with generalized-alpha
 
 
 def faulty_scenario(level: str, step: float | None = None, integrator: str | None = None) -> RigScenario:
@@ -109,14 +111,15 @@ def counted_kernels(level: str):
         kernels.coupled_forces, kernels.coupled_jacobian = forces, jacobian
 
 
-def run_rig(level: str, T: float, step: float | None = None, label: str | None = None) -> tuple[dict, rig.RigRecord]:
-    """Time the faulty rig at ``level`` (and ``step``) for ``T`` simulated seconds; figures are
-    named ``<label>_...`` (default: the level).
+def run_rig(level: str, T: float, step: float | None = None, label: str | None = None,
+            integrator: str | None = None) -> tuple[dict, rig.RigRecord]:
+    """Time the faulty rig at ``level`` (and ``step``, ``integrator``) for ``T`` simulated seconds;
+    figures are named ``<label>_...`` (default: the level).
 
     A run of two steps first compiles or loads the numba kernels (``<label>_warmup_s``), so
     that neither the solver time nor the total includes the JIT.
     """
-    sc = faulty_scenario(level, step)
+    sc = faulty_scenario(level, step, integrator)
     t0 = time.perf_counter()
     rig.simulate(sc, end_time=2 * sc.solver.step)
     warm = time.perf_counter() - t0
@@ -268,9 +271,11 @@ def main(argv=None) -> dict:
     fig["numpy_reference_s_per_s"] = (fig["dynamic_wall_s"] - kernel_wall
                                       + n_eval * fig["numpy_kernel_us"] * 1e-6) / T
     fig.update(run_rig("reduced", T)[0])
-    fig.update(run_rig("reduced", T, step=1e-4, label="reduced_coarse")[0])
+    fig.update(run_rig("reduced", T, step=IMPLICIT_REDUCED_STEP, integrator="generalized_alpha",
+                       label="reduced_implicit")[0])
     reduced_note = ("reduced_s_per_s: the same faulty rig and timing at Solver(level='reduced') at its converged "
-                    "step; reduced_coarse_* at 1e-4 s (healthy loads converged to 0.1 %, the fault impulse not).")
+                    f"step and integrator ({LEVEL_INTEGRATOR['reduced']}); reduced_implicit_* with generalized-alpha "
+                    f"at {IMPLICIT_REDUCED_STEP} s, the converged step of that integrator.")
     rig_p = faulty_scenario("dynamic").rig
     omega = kinematics.wheelset_omega(rig_p.speed, rig_p.wheel_radius)
     fig.update(exudyn_ball_bearing(T, omega))
@@ -279,7 +284,8 @@ def main(argv=None) -> dict:
     load_after = os.getloadavg()
     fig["load_average_1_5_15min"] = {"before": list(load_before), "after": list(load_after)}
     fig["notes"] = [
-        f"faulty rig (embedded defaults, fault on), {T} s simulated at the steps {LEVEL_STEP} s; "
+        f"faulty rig (embedded defaults, fault on), {T} s simulated at the steps {LEVEL_STEP} s with "
+        f"{LEVEL_INTEGRATOR}; "
         "*_s_per_s = RigRecord.wall_time (SolveDynamic only) / simulated time; *_total_s_per_s times the whole "
         "model.rig.simulate call (build, assembly, solver, post-processing); both after a 2-step warm-up run "
         "that compiles or loads the numba kernels (*_warmup_s).",

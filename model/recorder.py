@@ -2,12 +2,16 @@
 
 The solver's steps are uneven where it reduces the step, measured data are not: the recorder
 interpolates the chosen coordinates linearly between the states before and after each step onto
-``k * dt_out``.  It reads the system vectors only before a step that reaches an output time or a
-divergence check, so recording costs little between outputs.  Used from a pre-step user
+``k * dt_out``.  It reads the system vectors only where an output or a divergence check needs
+them: at the state that reaches an output time (taken as it is when it lies on it, as with a
+step that divides the output interval), at the state before it when the coming step could pass
+over the output time without landing on it, and for a check, which rides on those reads once
+``check_every`` steps have passed and forces a read after twice that.  Used from a pre-step user
 function (its time argument is the step's end time; the state is the step's start).
 """
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 
 import exudyn as exu
@@ -33,29 +37,41 @@ class Recorder:
         self.count = 0                                                       # outputs made so far
         self.last: dict = {}
         self.steps = 0
+        self.checked = 0              # steps made at the last divergence check
+        self.t_prev = -math.inf       # time of the previous call
         self.problem = ""
 
     def pre_step(self, mbs, _t) -> bool:
         """Pre-step user function body; returns False (stop) when the state diverged."""
         t_now = self.sd.GetTime(_CUR)
-        check = self.check is not None and self.steps % self.check_every == 0
+        h_next = max(self.step, t_now - self.t_prev)      # the coming step is at most this long
+        self.t_prev = t_now
         self.steps += 1
-        if not check and self.count * self.dt_out > t_now + 1.5 * self.step:
-            return True                       # no output in the coming step: nothing to keep
-        x, v = np.asarray(self.sd.GetODE2Coordinates(_CUR)), np.asarray(self.sd.GetODE2Coordinates_t(_CUR))
-        a = np.asarray(self.sd.GetODE2Coordinates_tt(_CUR))
-        now = {"t": t_now, "q": x[self.q_idx], "qd": v[self.q_idx], "acc": a[self.a_idx]}
+        t_k, tol = self.count * self.dt_out, 1e-9 * self.dt_out
+        output = t_k <= t_now + tol
+        read = output or t_k < t_now + h_next - tol       # or the coming step may pass over t_k
+        check = self.check is not None and self.steps - self.checked >= self.check_every * (1 if read else 2)
+        if not (read or check):
+            return True                       # nothing to keep from this state
+        sd, i = self.sd, self.q_idx
+        now = {"t": t_now, "q": sd.GetODE2Coordinates(_CUR)[i], "qd": sd.GetODE2Coordinates_t(_CUR)[i],
+               "acc": sd.GetODE2Coordinates_tt(_CUR)[self.a_idx]}
         if check:
+            self.checked = self.steps
             problem = self.check(now["q"], now["qd"])
             if problem:
                 self.problem = f"{self.name} diverged at t = {t_now:.6f} s: {problem}"
                 return False
         last, k = self.last, self.count
-        while k * self.dt_out <= t_now + 1e-9 * self.dt_out:
+        while k * self.dt_out <= t_now + tol:
             t_k = k * self.dt_out
-            w = 1.0 if not last or t_now == last["t"] else (t_k - last["t"]) / (t_now - last["t"])
-            for key in ("q", "qd", "acc"):
-                self.out[key].append(now[key] if not last else (1.0 - w) * last[key] + w * now[key])
+            if not last or t_now - t_k <= tol:             # on the output time (or the first state)
+                for key in ("q", "qd", "acc"):
+                    self.out[key].append(now[key])
+            else:
+                w = (t_k - last["t"]) / (t_now - last["t"])
+                for key in ("q", "qd", "acc"):
+                    self.out[key].append((1.0 - w) * last[key] + w * now[key])
             for key, f in self.extras.items():
                 self.out[key].append(np.asarray(f(mbs)))
             self.out["t"].append(t_k)
@@ -67,7 +83,8 @@ class Recorder:
     def state(self) -> dict[str, np.ndarray]:
         """Everything needed to continue recording (for a checkpoint), as plain arrays."""
         st = {f"out_{k}": np.asarray(v, float) for k, v in self.out.items()}
-        st["steps"], st["count"] = np.int64(self.steps), np.int64(self.count)
+        st["steps"], st["count"], st["checked"] = np.int64(self.steps), np.int64(self.count), np.int64(self.checked)
+        st["t_prev"] = np.float64(self.t_prev)
         st.update({f"last_{k}": np.asarray(v, float) for k, v in self.last.items()})
         return st
 
@@ -77,6 +94,8 @@ class Recorder:
         self.out["t"] = [float(x) for x in self.out["t"]]
         self.steps = int(st["steps"])
         self.count = int(st["count"]) if "count" in st else len(self.out["t"])
+        self.checked = int(st["checked"]) if "checked" in st else self.steps
+        self.t_prev = float(st["t_prev"]) if "t_prev" in st else -math.inf
         self.last = {k: (float(st[f"last_{k}"]) if k == "t" else st[f"last_{k}"]) for k in ("t", "q", "qd", "acc")
                      if f"last_{k}" in st}
 

@@ -216,3 +216,13 @@ def test_group_kernels_equal_the_single_bearing_kernels():
         assert np.array_equal(f[s], fb) and np.array_equal(loads[b], lb) and np.array_equal(J[s, s], Jb)
     assert not np.array_equal(loads[0], loads[1])            # the fault is only in the first
     assert np.all(J[:12, 12:] == 0) and np.all(J[12:, :12] == 0)
+
+
+def test_triplets_are_the_non_zero_entries_row_by_row():
+    rng = np.random.default_rng(3)
+    J = np.zeros((30, 30))
+    J[rng.integers(0, 30, 200), rng.integers(0, 30, 200)] = rng.normal(size=200)
+    out = np.zeros((J.size, 3))
+    k = kernels.triplets(J, out)
+    rows, cols = np.nonzero(J)
+    assert np.array_equal(out[:k], np.column_stack([rows, cols, J[rows, cols]]))

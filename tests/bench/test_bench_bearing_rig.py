@@ -49,12 +49,12 @@ def test_figures_present_positive_and_printed(bench):
 
 def test_reduced_level_reported_at_its_step(bench):
     fig, _ = bench
-    for label in ("reduced", "reduced_coarse"):
+    for label in ("reduced", "reduced_implicit"):
         for key in ("s_per_s", "total_s_per_s", "kernel_entry_s"):
             assert positive_finite(fig[f"{label}_{key}"]), (label, key)
         assert fig[f"{label}_force_calls"] >= fig[f"{label}_steps"] == round(SIM_TIME / fig[f"{label}_step_s"])
         assert fig[f"{label}_kernel_entry_s"] < fig[f"{label}_wall_s"]
-    assert fig["reduced_step_s"] == LEVEL_STEP["reduced"] and fig["reduced_coarse_step_s"] == 1e-4
+    assert fig["reduced_step_s"] == LEVEL_STEP["reduced"] and fig["reduced_implicit_step_s"] == 2.5e-5
 
 
 def test_derived_figures_follow_their_definitions(bench):

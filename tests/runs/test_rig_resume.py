@@ -75,7 +75,7 @@ def test_checkpoint_of_another_configuration_is_refused(tmp_path):
 
 def test_forced_divergence_stops_with_time_state_and_keeps_what_was_computed(tmp_path):
     # absurd seat stiffness (1e16 N/m) with a 0.5 ms step and a 300 kN load applied at once: the
-    # linear solve fails; the run stops with exit code 3, names the time and the bearing state,
+    # linear solve fails or the state diverges; the run stops with exit code 3, names the time and the bearing state,
     # and keeps the samples computed before in results.partial.h5
     cfg = tmp_path / "absurd.toml"
     cfg.write_text("[solver]\nstep = 5e-4\nend_time = 0.1\nsettle_time = 0.0\nrecord_every = 1\n[rig]\n"
@@ -84,7 +84,9 @@ def test_forced_divergence_stops_with_time_state_and_keeps_what_was_computed(tmp
     r = subprocess.run([sys.executable, str(RIG), "--config", str(cfg), "--out", str(out)], capture_output=True,
                        text=True, timeout=300)
     assert r.returncode == 3, r.stderr[-2000:]
-    assert "integration failed" in r.stderr and "near t = 0.0" in r.stderr and "ring displacement" in r.stderr
+    # the solver fails, or the divergence check stops it first (rig on Rxyz nodes)
+    assert ("integration failed" in r.stderr and "near t = 0.0" in r.stderr
+            or "diverged at t = 0.0" in r.stderr) and "ring displacement" in r.stderr
     with h5py.File(out / "healthy" / "results.partial.h5", "r") as f:
         assert f["t"].size > 1 and f.attrs["complete"] == np.False_
     assert not (out / "healthy" / "results.h5").exists()
