@@ -32,6 +32,9 @@ _OVT = exu.OutputVariableType
 _CUR = exu.ConfigurationType.Current
 
 JOURNAL_POLAR_INERTIA = 1e4  # kg m^2: keeps the journal speed constant (about 1e-5 relative)
+#: up to this many ODE2 coordinates the solver's linear systems are solved dense (the reduced rig's
+#: 12: a Verlet step 30 -> 21 us), above sparse (the dynamic level's 198: dense 1.6x slower)
+DENSE_MAX_COORDINATES = 50
 
 
 @dataclass
@@ -145,7 +148,8 @@ def simulate(sc: RigScenario, end_time: float | None = None, verbose: int | None
     ti.newton.absoluteTolerance = 3.0        # residual [N]: 0.05 % on the peak loads against 0.1 (docs/bearing.md)
     ti.newton.useModifiedNewton = True
     ti.newton.maxModifiedNewtonIterations = 4   # then a fresh Jacobian: fastest in a sweep of 2..8
-    ss.linearSolver.solverType = exu.LinearSolverType.EigenSparse
+    small = len(mbs.systemData.GetODE2Coordinates()) <= DENSE_MAX_COORDINATES
+    ss.linearSolver.solverType = exu.LinearSolverType.EXUdense if small else exu.LinearSolverType.EigenSparse
     if tweak:
         tweak(ss)
     ss.solution.file.write = False
