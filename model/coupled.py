@@ -158,7 +158,7 @@ def simulate(sc: CoupledScenario, end_time: float | None = None, checkpoint: seg
         out = rec.take() if take else rec.arrays()
         nt = len(out["t"])
         A = out["A"].reshape(nt, 8, 3, 3)
-        a = np.reshape(out["acc"], (nt, -1))
+        a = np.reshape(out["acc"], (nt, len(a_idx)))
         acc = np.einsum("nbji,nbj->nbi", A, a[:, :24].reshape(nt, 8, 3))
         for j, k in enumerate(modal):          # in the body frame the flexible part is Phi_s q_ddot
             acc[:, k] += a[:, 24 + j * phi_s.shape[1]:24 + (j + 1) * phi_s.shape[1]] @ phi_s.T
