@@ -63,8 +63,9 @@ def test_regression_against_golden_values(gold):
 def test_step_halving_changes_peak_loads_and_fault_impulse_by_less_than_2_percent(level, step):
     # issue 2: integrator step chosen by convergence: halving it changes the peak contact loads
     # and the fault impulse (the peak outer load of the faulty row) by less than 2 %.  Measured:
-    # dynamic 0.16 %; reduced 0.43 % / 0.75 % (rows 1 / 2), while 1e-4 -> 5e-5 s still moved the
-    # reduced level's impulse by 6 %: its axle-box rings at about 2 kHz after each fault passage
+    # dynamic (generalized-alpha, 2e-5 s) 0.28 / 0.22 % (rows 1 / 2); reduced (Verlet, 1/30000 s)
+    # 0.40 / 0.60 %, while 5e-5 -> 2.5e-5 s still moves it 2.3 / 2.5 %: its axle-box rings at
+    # 1.4 kHz after each fault passage
     coarse = golden.metrics(golden.scenario(level, True, step))
     fine = golden.metrics(golden.scenario(level, True, step / 2))
     for key in ("Q_outer_peak_row1", "Q_outer_peak_row2", "Q_outer_max_median_row1"):
@@ -72,13 +73,13 @@ def test_step_halving_changes_peak_loads_and_fault_impulse_by_less_than_2_percen
 
 
 def test_reduced_level_agrees_with_the_dynamic_level_on_the_loads(gold):
-    # issue 2: where the levels agree and by how much (0.06 s rig, each at its own step).
-    # Agree: the typical largest roller load (median over the record of the largest load at each
-    # instant; measured 0.13 % healthy, 0.28 / 0.53 % faulty rows 1 / 2) and the fault impulse
-    # (peak load of the faulty row 2; measured 0.47 %).  Disagree, by construction: the cage of
-    # the reduced level turns at the pure-rolling ratio while the dynamic cage slips (0.21 %
-    # here), and the axle-box acceleration RMS, which the reduced level's massless rollers and
-    # rigid ring seats make 1.7x (healthy) and 3.6x (faulty) the dynamic level's (docs/bearing.md).
+    # issue 2: where the levels agree and by how much (0.06 s rig, each at its own step and
+    # integrator).  Agree: the typical largest roller load (median over the record of the largest
+    # load at each instant; measured 0.11 % healthy, 0.25 / 0.02 % faulty rows 1 / 2) and the fault
+    # impulse (peak load of the faulty row 2; measured 0.19 %).  Disagree, by construction: the
+    # cage of the reduced level turns at the pure-rolling ratio while the dynamic cage slips
+    # (0.21 % here), and the axle-box acceleration RMS, which the reduced level's massless rollers
+    # and rigid ring seats make 1.6x (healthy) and 4.5x (faulty) the dynamic level's (docs/bearing.md).
     from bearing_udf import kinematics
 
     for case in ("healthy", "faulty"):
