@@ -1,6 +1,8 @@
 """What counts as a diverged bearing state, and the error a run stops with (rig and vehicle)."""
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 
@@ -26,9 +28,10 @@ def describe(q, qd, el) -> str:
 
 def divergence(q, qd, el) -> str:
     """Empty if the state is plausible, otherwise what diverged (cheap: called every step)."""
-    if not (np.isfinite(q.sum()) and np.isfinite(qd.sum())):
+    if not math.isfinite(q.sum() + qd.sum()):          # scalar tests: numpy calls cost microseconds each
         bad = int(np.flatnonzero(~(np.isfinite(q) & np.isfinite(qd)))[0])
         return f"non-finite coordinate {bad} of the bearing element"
-    if np.max(np.abs(q[-6:-3] - q[-12:-9])) > MAX_RING_DISPLACEMENT:   # inner minus outer ring position
+    dx, dy, dz = (q[-6:-3] - q[-12:-9]).tolist()            # inner minus outer ring position
+    if max(abs(dx), abs(dy), abs(dz)) > MAX_RING_DISPLACEMENT:
         return f"penetration far beyond the physical range: {describe(q, qd, el)}"
     return ""

@@ -41,9 +41,10 @@ class Recorder:
         self.t_prev = -math.inf       # time of the previous call
         self.problem = ""
 
-    def pre_step(self, mbs, _t) -> bool:
-        """Pre-step user function body; returns False (stop) when the state diverged."""
-        t_now = self.sd.GetTime(_CUR)
+    def pre_step(self, mbs, t) -> bool:
+        """Pre-step user function body; returns False (stop) when the state diverged.  ``t``: its
+        time argument, the time the state is recorded at (what GetTime returns there too)."""
+        t_now = t
         h_next = max(self.step, t_now - self.t_prev)      # the coming step is at most this long
         self.t_prev = t_now
         self.steps += 1

@@ -131,12 +131,11 @@ def simulate(sc: RigScenario, end_time: float | None = None, verbose: int | None
                    check=lambda q, qd: divergence(q, qd, el), extras=rotation, name=f"bearing {el.name}",
                    check_every=int(round(CHECK_INTERVAL / s.step)))
 
-    def pre_step(mbs_, t):
-        t_now = mbs_.systemData.GetTime(_CUR)
-        if t_now <= loads_vary_until:
+    def pre_step(mbs_, t):          # t: the coming step's end time, which GetTime already returns
+        if t <= loads_vary_until:
             h["update_loads"](t)
         if progress is not None:
-            progress.update(t_now)
+            progress.update(t)
         return rec.pre_step(mbs_, t)
 
     mbs.SetPreStepUserFunction(pre_step)
