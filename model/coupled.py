@@ -90,6 +90,8 @@ def assemble(SC, sc: CoupledScenario):
     if bset is not None:
         bset.finish(mbs)
     mbs.Assemble()
+    if h["flex"] is not None:
+        h["flex"].settle(mbs, h)
     return mbs, h, (bset.elements if bset is not None else {})
 
 

@@ -27,6 +27,8 @@ FRONT_WHEELSETS = ("ws1", "ws2")
 #: where a flexible axle-box's acceleration is read [m, body frame]: the top of the housing above the bearing
 #: (flexbodies.geometry.AxleBox r_out = 0.16 m), where an accelerometer sits on a metro axle-box
 SENSOR = (0.0, 0.0, 0.16)
+#: forward-difference step of the settling Jacobian [m or rad per modal coordinate]
+SETTLE_STEP = 1e-8
 
 
 @dataclass(frozen=True)
@@ -86,6 +88,54 @@ class FlexSet:
         b = self.body["axlebox"]
         k = int(np.argmin(np.linalg.norm(b.fe.nodes - np.asarray(point), axis=1)))
         return b.modes[3 * k:3 * k + 3]
+
+    def settle(self, mbs, handles, iterations: int = 8, rtol: float = 1e-6) -> int:
+        """Start the flexible bodies statically deformed: with every other coordinate at its initial value, solve
+        the modal equilibrium r(q) = 0 of Exudyn's ODE2 right-hand side (elastic forces, gravity, connectors at the
+        deformed interfaces) by modified Newton with the forward-difference Jacobian of r over all modal coordinates
+        (the connectors are as stiff as the frame's softest modes, so K_r alone does not converge), then make q the
+        initial modal coordinates (``mbs`` assembled; it is assembled again).  Returns the iterations taken."""
+        import exudyn as exu
+
+        if not self.cfg_flexible():
+            return 0
+        solver = exu.MainSolverStatic()
+        ss = exu.SimulationSettings()
+        ss.solution.file.write = False
+        ss.staticSolver.verboseMode = 0
+        solver.InitializeSolver(mbs, ss)
+        sd, cur = mbs.systemData, exu.ConfigurationType.Current
+        nodes = list(handles["modal_nodes"].values())
+        blocks = [np.arange(mbs.GetNodeODE2Index(n), mbs.GetNodeODE2Index(n) + mbs.GetNode(n)["numberOfODE2Coordinates"])
+                  for n in nodes]
+        idx = np.concatenate(blocks)
+        q = np.array(sd.GetODE2Coordinates(cur))
+
+        def residual(x):
+            sd.SetODE2Coordinates(x.tolist(), cur)
+            solver.ComputeODE2RHS(mbs)
+            return np.asarray(solver.GetSystemResidual())[idx].copy()
+
+        r = residual(q)
+        J = np.empty((len(idx), len(idx)))
+        for j, k in enumerate(idx):
+            x = q.copy()
+            x[k] += SETTLE_STEP
+            J[:, j] = (residual(x) - r) / SETTLE_STEP
+        scale = max(np.abs(r).max(), 1.0)       # [N]: an already settled body stops at once
+        for it in range(1, iterations + 1):
+            q[idx] -= np.linalg.solve(J, r)
+            r = residual(q)
+            if np.abs(r).max() <= rtol * scale:
+                break
+        for node, b in zip(nodes, blocks):
+            mbs.SetNodeParameter(node, "initialCoordinates", q[b].tolist())
+        mbs.Assemble()
+        return it
+
+    def cfg_flexible(self) -> bool:
+        """Whether any of the bodies is flexible (not the mesh body taken rigid)."""
+        return any(getattr(self.cfg, self.kind(n)).flexible for n in self.names)
 
     def add(self, mbs, poses, name: str, anchor, rotation, V0: float, gravity) -> int:
         """Add flexible body ``name`` with its first interface's centre (the frame: its body origin) at the global

@@ -102,6 +102,8 @@ def simulate(sc: VehicleScenario, bearing="joint", end_time: float | None = None
 
     mbs.SetPreStepUserFunction(pre_step)
     mbs.Assemble()
+    if h["flex"] is not None:
+        h["flex"].settle(mbs, h)
     ws_idx = np.array([mbs.GetNodeODE2Index(n) for n in ws_nodes])
     cb = mbs.GetNodeODE2Index(h["nodes"]["carbody"])
     cb_ref = np.asarray(mbs.GetNode(h["nodes"]["carbody"])["referenceCoordinates"], float)

@@ -124,16 +124,24 @@ def _band(rec, k, lo, hi, t0=0.004):
     return np.sqrt(2 * np.sum(np.abs(X[(f >= lo) & (f < hi)]) ** 2)) / len(x)
 
 
-def test_flexible_axleboxes_keep_the_loads_and_add_vibration_at_their_modes(flexible_and_rigid_boxes):
+def test_flexible_axleboxes_keep_the_loads_and_change_the_vibration_above_2khz(flexible_and_rigid_boxes):
     """Issue 6: the flexible bodies change the axle-box acceleration above their first flexible modes (the
-    axle-box's lowest, 2.65 kHz free-free; docs/flexbodies.md) and leave the quasi-static loads unchanged."""
+    axle-box housing's, 2.65 kHz free-free; docs/flexbodies.md) and leave the quasi-static loads unchanged.  The
+    monitored ws2_R has the dynamic bearing, whose roller passes excite its box; measured band ratios flexible /
+    rigid 0.78 (0.5-1 kHz), 0.65 (2-3.5 kHz), 0.44 (3.5-5 kHz)."""
     flex, rigid = flexible_and_rigid_boxes
     late = flex.t >= 0.006
     N_f, N_r = flex.wheel_N[late].mean(axis=0), rigid.wheel_N[late].mean(axis=0)
     assert np.all(np.abs(N_f / N_r - 1) < 1e-3), N_f / N_r - 1
-    # around the housing's mode (2-3.5 kHz), front bogie: the boxes on reduced bearings (ws1_L, ws1_R, ws2_L) gain
-    # far more than 5x; ws2_R, whose dynamic bearing excites the band itself, measured 1.5x
-    ratio = [_band(flex, k, 2000.0, 3500.0) / _band(rigid, k, 2000.0, 3500.0) for k in range(4)]
-    assert min(ratio[:3]) > 5 and ratio[3] > 1.2, ratio
+    k = BEARINGS.index("ws2_R")
+    assert _band(flex, k, 2000.0, 5000.0) < 0.75 * _band(rigid, k, 2000.0, 5000.0)
     for k in range(4, 8):                                # rear bogie: rigid parameter axle-boxes in both runs
-        assert _band(flex, k, 2000.0, 3500.0) == pytest.approx(_band(rigid, k, 2000.0, 3500.0), rel=0.2), k
+        assert _band(flex, k, 2000.0, 5000.0) == pytest.approx(_band(rigid, k, 2000.0, 5000.0), rel=0.2), k
+
+
+def test_flexible_axleboxes_start_in_their_static_deflection(flexible_and_rigid_boxes):
+    """model.vehicle_flex.FlexSet.settle: started undeformed, the flexible boxes on reduced bearings rang at some
+    300x the rigid boxes' 1-3.5 kHz acceleration (35 against 0.11 m/s^2 rms); settled, they match them."""
+    flex, rigid = flexible_and_rigid_boxes
+    for k in range(3):                                   # ws1_L, ws1_R, ws2_L: reduced bearings, smooth track
+        assert _band(flex, k, 1000.0, 3500.0) == pytest.approx(_band(rigid, k, 1000.0, 3500.0), rel=0.5), k
