@@ -155,6 +155,9 @@ def _add_ring_mass(mbs, body, mass, inertia):
 
 
 LEVELS = ("dynamic", "reduced")
+#: up to this many coordinates an element's user functions convert their list arguments, above
+#: they read the system state (:func:`_generic_object`)
+LIST_MAX_COORDINATES = 24
 
 
 def add_bearing(mbs, bearing: Bearing, marker_outer: int, marker_inner: int, omega_i0: float,
@@ -219,8 +222,9 @@ def _generic_object(mbs, nodes, mass_diag, force, jacobian, name):
     Both user functions take the object's coordinates from the system's current state, not from
     their arguments: Exudyn passes those as Python lists, and converting two lists of the dynamic
     level's 186 values costs more than the compiled kernel itself (they hold the same numbers:
-    tests/bearing/test_bearing_rig.py); the forces go back as a list for the same reason (Exudyn
-    reads a numpy array element by element)."""
+    tests/bearing/test_bearing_rig.py); up to ``LIST_MAX_COORDINATES`` the lists are the cheaper
+    (a reduced bearing's 12: a Verlet step of the reduced rig 21 -> 17 us).  The forces go back as
+    a list for the same reason (Exudyn reads a numpy array element by element)."""
     n_int = len(mass_diag)
     sizes = [n_int] * (1 if n_int else 0) + [6] * (len(nodes) - (1 if n_int else 0))
     m = sum(sizes)
@@ -228,7 +232,9 @@ def _generic_object(mbs, nodes, mass_diag, force, jacobian, name):
     sd = mbs.systemData
     index: list[np.ndarray] = []       # the object's ODE2 indices, known once the system is assembled
 
-    def state():
+    def state(q, q_t):
+        if m <= LIST_MAX_COORDINATES:
+            return np.asarray(q), np.asarray(q_t)
         if not index:
             index.append(np.concatenate([np.arange(mbs.GetNodeODE2Index(nd), mbs.GetNodeODE2Index(nd) + c)
                                          for nd, c in zip(nodes, sizes)]))
@@ -236,12 +242,11 @@ def _generic_object(mbs, nodes, mass_diag, force, jacobian, name):
         return sd.GetODE2Coordinates(_CUR)[i], sd.GetODE2Coordinates_t(_CUR)[i]
 
     def force_list(mbs_, t, item, q, q_t):
-        f[:] = 0.0
-        force(*state(), f)
+        force(*state(q, q_t), f)          # the kernels fill every entry of f
         return f.tolist()
 
     def sparse_jacobian(mbs_, t, item, q, q_t, f_ode2, f_ode2_t):
-        jacobian(*state(), f_ode2, f_ode2_t, J)
+        jacobian(*state(q, q_t), f_ode2, f_ode2_t, J)
         k = kernels.triplets(J, T)         # sparse triplets (no zeros): the block is mostly empty
         mc = exu.MatrixContainer()
         mc.SetWithSparseMatrix(T[:k], numberOfRows=m, numberOfColumns=m, useDenseMatrix=False)

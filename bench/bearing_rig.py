@@ -117,22 +117,26 @@ def run_rig(level: str, T: float, step: float | None = None, label: str | None =
     figures are named ``<label>_...`` (default: the level).
 
     A run of two steps first compiles or loads the numba kernels (``<label>_warmup_s``), so
-    that neither the solver time nor the total includes the JIT.
+    that neither the solver time nor the total includes the JIT.  The timed run is not
+    instrumented; a second, counted run (:func:`counted_kernels`) gives the call counts and the
+    time inside the kernels, ``<label>_kernel_entry_share`` of its own solver time.
     """
     sc = faulty_scenario(level, step, integrator)
     t0 = time.perf_counter()
     rig.simulate(sc, end_time=2 * sc.solver.step)
     warm = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    rec = rig.simulate(sc, end_time=T)
+    total = time.perf_counter() - t0
     with counted_kernels(level) as counts:
-        t0 = time.perf_counter()
-        rec = rig.simulate(sc, end_time=T)
-        total = time.perf_counter() - t0
+        counted = rig.simulate(sc, end_time=T)
     label = label or level
     fig = {f"{label}_s_per_s": rec.wall_time / T, f"{label}_total_s_per_s": total / T,
            f"{label}_wall_s": rec.wall_time, f"{label}_step_s": sc.solver.step,
-           f"{label}_steps": int(round(T / sc.solver.step)), f"{label}_warmup_s": warm}
+           f"{label}_steps": int(round(T / sc.solver.step)), f"{label}_warmup_s": warm,
+           f"{label}_counted_wall_s": counted.wall_time}
     fig.update({f"{label}_{k}": v for k, v in counts.items()})
-    fig[f"{label}_kernel_entry_share"] = counts["kernel_entry_s"] / rec.wall_time
+    fig[f"{label}_kernel_entry_share"] = counts["kernel_entry_s"] / counted.wall_time
     return fig, rec
 
 
@@ -299,10 +303,11 @@ def main(argv=None) -> dict:
         "kernel evaluations counted by wrapping bearing_udf.kernels.coupled_forces and coupled_jacobian in "
         "this process (one evaluation per force call; per Jacobian call 1 + the coloured-difference "
         "perturbations of kernels._H_POS/_H_VEL with non-zero step plus 12 ring coordinates each, for the "
-        "non-zero factors f_ode2, f_ode2_t); the wrappers add a Python call each. dynamic_kernel_share = "
+        "non-zero factors f_ode2, f_ode2_t); the wrappers add a Python call each, so they run in a second, "
+        "counted run of each case (*_counted_wall_s) and the timed run is not instrumented. dynamic_kernel_share = "
         "evaluations x numba_kernel_us / dynamic wall; *_kernel_entry_share = time measured inside the "
-        "two compiled entry points during the run (kernel, ring transforms, Jacobian assembly) / dynamic wall: "
-        "the rest is Exudyn and its Python user-function calls.",
+        "two compiled entry points during the counted run (kernel, ring transforms, Jacobian assembly) / its "
+        "solver time: the rest is Exudyn, its Python user-function calls and the recorder.",
         "numpy_reference_s_per_s = (dynamic wall - evaluations x numba_kernel_us + evaluations x "
         "numpy_kernel_us) / simulated time: an estimate; the ring transforms around the kernel stay compiled.",
         reduced_note,

@@ -202,8 +202,9 @@ def test_fault_option_selects_the_faulty_element(tmp_path):
 @pytest.mark.parametrize("level", list(LEVEL_STEP))
 def test_element_forces_from_the_system_state_equal_those_of_the_coordinates_exudyn_passes(level, monkeypatch):
     # element._generic_object reads its coordinates from the system's current state instead of
-    # the (slow) list arguments of its user functions: both must hold the same numbers in every
-    # call of the level's integrator, Newton iterations and load ramp included
+    # the (slow) list arguments of its user functions (above LIST_MAX_COORDINATES: the dynamic
+    # level): both must hold the same numbers in every call of the level's integrator, Newton
+    # iterations and load ramp included
     import exudyn as exu
 
     from bearing_udf import element

@@ -53,7 +53,7 @@ def test_reduced_level_reported_at_its_step(bench):
         for key in ("s_per_s", "total_s_per_s", "kernel_entry_s"):
             assert positive_finite(fig[f"{label}_{key}"]), (label, key)
         assert fig[f"{label}_force_calls"] >= fig[f"{label}_steps"] == round(SIM_TIME / fig[f"{label}_step_s"])
-        assert fig[f"{label}_kernel_entry_s"] < fig[f"{label}_wall_s"]
+        assert fig[f"{label}_kernel_entry_s"] < fig[f"{label}_counted_wall_s"]
     assert fig["reduced_step_s"] == LEVEL_STEP["reduced"] and fig["reduced_implicit_step_s"] == 2.5e-5
 
 
@@ -69,8 +69,8 @@ def test_derived_figures_follow_their_definitions(bench):
     # every step calls the force function at least once; each Jacobian adds at least one evaluation
     assert fig["dynamic_force_calls"] >= fig["dynamic_steps"] == round(SIM_TIME / 2e-5)
     assert n >= fig["dynamic_force_calls"] + 2 * fig["dynamic_jacobian_calls"]
-    # time inside the kernel entry points is part of the solver time that contains it
-    assert fig["dynamic_kernel_entry_s"] < fig["dynamic_wall_s"]
+    # time inside the kernel entry points is part of the (counted run's) solver time that contains it
+    assert fig["dynamic_kernel_entry_s"] < fig["dynamic_counted_wall_s"]
 
 
 def test_timed_kernels_agree_to_round_off(bench):
