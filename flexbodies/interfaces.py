@@ -91,8 +91,18 @@ def interfaces_from_list(tables: list, where: str) -> tuple[Interface, ...]:
 
 
 def weights(fe: FEModel, nodes: np.ndarray) -> np.ndarray:
-    """Surface-area weights of ``nodes`` normalised to sum 1 (zero at P2 triangle corners)."""
-    w = fe.area[nodes]
+    """Surface-area weights of ``nodes`` normalised to sum 1: each surface triangle whose corners are all
+    selected gives a third of its area to each corner, so that sum w x is the area centroid of the selected
+    surface alone (the nodal areas of the whole boundary also counted the unselected faces next to the
+    interface's edges, which moved the centres by up to 16 mm on the frame's pads)."""
+    sel = np.zeros(len(fe.nodes), dtype=bool)
+    sel[nodes] = True
+    tri = fe.triangles[sel[fe.triangles].all(axis=1)]
+    p = fe.nodes
+    A = 0.5 * np.linalg.norm(np.cross(p[tri[:, 1]] - p[tri[:, 0]], p[tri[:, 2]] - p[tri[:, 0]]), axis=1)
+    w = np.zeros(len(p))
+    np.add.at(w, tri.ravel(), np.repeat(A / 3.0, 3))
+    w = w[nodes]
     if not w.sum() > 0.0:
-        raise ConfigError("interface nodes carry no surface area")
+        raise ConfigError("interface nodes carry no surface area (no surface triangle has all its corners selected)")
     return w / w.sum()

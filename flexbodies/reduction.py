@@ -141,6 +141,7 @@ def load(path: str | Path, material: Material) -> ReducedBody:
     fe = FEModel(d["nodes"], K, M, d["triangles"], d["area"], d["on_surface"], d["parents"], material)
     cut = np.cumsum(d["iface_sizes"])[:-1]
     n_static, fmax, guyan = d["info"]
-    return ReducedBody(fe, tuple(str(s) for s in d["names"]), tuple(np.split(d["iface_nodes"], cut)),
-                       tuple(np.split(d["iface_weights"], cut)), d["modes"], d["fixed_hz"],
-                       int(n_static), float(fmax), bool(guyan))
+    nodes = tuple(np.split(d["iface_nodes"], cut))
+    # weights from this code's rule, not the cached ones (the rule changed; the modes do not depend on it)
+    return ReducedBody(fe, tuple(str(s) for s in d["names"]), nodes, tuple(weights(fe, nl) for nl in nodes),
+                       d["modes"], d["fixed_hz"], int(n_static), float(fmax), bool(guyan))

@@ -67,12 +67,11 @@ def test_flexible_frame_wheel_loads_match_the_hand_calculation(standing_flexible
     assert rec.contact_status == 0
     assert abs(m_f - 1783.1) < 0.5                          # docs/flexbodies.md: the frame mesh's mass
     err = Q / ref - 1
-    # rear bogie (rigid): as tight as the rigid car (0.02 % measured); front bogie: the frame mesh's interface
-    # centres lie up to 16 mm off the design points (primary_rear at x = -1.084 m instead of -1.1 m, the secondary
-    # seats at y = +0.942 / -0.988 m), which shifts the load split by about 1 % (measured: -0.21, -0.88, +1.09,
-    # +0.42 %); the hand calculation uses the design geometry
+    # rear bogie (rigid): as tight as the rigid car (0.02 % measured); front bogie: measured +0.28, -0.08, +0.27,
+    # -0.07 % (the frame mesh's primary pads sit at y = +-0.965 m, the springs' axle-box ends at +-1.0 m, and the
+    # motors' roll moment is shared by the pads, which the hand calculation puts at the journals)
     assert np.all(np.abs(err[4:]) < 1e-3), dict(zip(BEARINGS, np.round(err * 100, 3)))
-    assert np.all(np.abs(err[:4]) < 0.015), dict(zip(BEARINGS, np.round(err * 100, 3)))
+    assert np.all(np.abs(err[:4]) < 0.005), dict(zip(BEARINGS, np.round(err * 100, 3)))
     assert Q.sum() == pytest.approx(ref.sum(), rel=2e-3)
     # the motors sit left (+y) on the flexible frame: its left wheels carry more than with the rigid frame's
     # centred mass, the rear bogie is unchanged
