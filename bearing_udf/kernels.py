@@ -366,17 +366,34 @@ def _coupled(p, ref, q, qd, f, loads, reac):
     the outer ring's rotation and both rings' G matrices.
     """
     n = q.shape[0] - 12
-    x_o, x_i = ref[0:6] + q[n:n + 6], ref[6:12] + q[n + 6:n + 12]
     ring = np.zeros(12)
-    A_o, G_o, G_i = ring_state(x_o, qd[n:n + 6], x_i, qd[n + 6:n + 12], ring)
-    ring[11] -= ref[11] - ref[5]              # spin angle relative to the reference pose
+    A_o, G_o, G_i = _rings(ref, q, qd, ring)
     ring_load = np.zeros(12)
+    _bearing(p, q, qd, ring, f, ring_load, loads, reac)
+    generalized_ring_forces(A_o, G_o, G_i, ring_load, f[n:n + 6], f[n + 6:n + 12])
+    return A_o, G_o, G_i
+
+
+@numba.njit(cache=True)
+def _rings(ref, q, qd, ring):
+    """Ring vector ``ring`` of element coordinates ``q``, ``qd`` (as :func:`_coupled`; spin
+    angle from the reference pose); returns A_o, G_o, G_i."""
+    n = q.shape[0] - 12
+    x_o, x_i = ref[0:6] + q[n:n + 6], ref[6:12] + q[n + 6:n + 12]
+    A_o, G_o, G_i = ring_state(x_o, qd[n:n + 6], x_i, qd[n + 6:n + 12], ring)
+    ring[11] -= ref[11] - ref[5]
+    return A_o, G_o, G_i
+
+
+@numba.njit(cache=True)
+def _bearing(p, q, qd, ring, f, ring_load, loads, reac):
+    """The bearing of either level at ring vector ``ring``: forces on the internal coordinates
+    into ``f[:n]`` and the ring loads (kernel frame) into ``ring_load``."""
+    n = q.shape[0] - 12
     if n == 0:
         reduced_bearing_forces(p, ring, ring_load, loads)
     else:
         bearing_forces(p, q[:n], qd[:n], ring, f[:n], ring_load, loads, reac)
-    generalized_ring_forces(A_o, G_o, G_i, ring_load, f[n:n + 6], f[n + 6:n + 12])
-    return A_o, G_o, G_i
 
 
 #: forward-difference steps per roller coordinate type (w, v [m], theta, psi [rad]), for the
@@ -386,6 +403,9 @@ _H_VEL = (1e-7, 1e-7, 1e-5, 1e-5)
 _H_CAGE = (1e-8, 1e-5)
 _H_RING = (1e-10, 1e-9)
 _H_RING_VEL = (1e-7, 1e-6)
+#: forward-difference steps of the ring vector (``layout``): displacements [m], tilts [rad],
+#: their rates [m/s, rad/s], spin rate [rad/s], spin angle [rad]
+_H_RVEC = (1e-10, 1e-10, 1e-10, 1e-9, 1e-9, 1e-7, 1e-7, 1e-7, 1e-6, 1e-6, 1e-6, 1e-9)
 
 
 @numba.njit(cache=True)
@@ -395,8 +415,11 @@ def coupled_jacobian(p, ref, q, qd, f_ode2, f_ode2_t, J):
     Rollers interact only through the cage and the rings, so one perturbation of a
     coordinate type of all rollers at once gives all their columns: their own rows directly,
     the cage row and the ring rows from each roller's share (``reac``; the map from shares to
-    ring forces is linear at a fixed ring state).  Cages (one per row, rows independent) and
-    the 12 ring coordinates are differenced as wholes: at most 1 + 2 * (4 + 1 + 12) calls.
+    ring forces is linear at a fixed ring state).  Cages (one per row, rows independent) are
+    differenced as wholes.  The 24 ring columns (positions and velocities) go through the
+    12-entry ring vector r: the bearing is differenced once per entry of r, and each column is
+    ``df/dr dr/dx`` plus the change of the map from ring loads to node forces, both of which
+    cost no bearing evaluation: at most 2 + 2 * (4 + 1) + 12 bearing evaluations.
     """
     m = q.shape[0]
     n = m - 12
@@ -409,6 +432,8 @@ def coupled_jacobian(p, ref, q, qd, f_ode2, f_ode2_t, J):
     g = np.zeros(12)
     J[:, :] = 0.0
     qp, qdp = q.copy(), qd.copy()
+    dF, dL, ring0, L0, M0 = _ring_sensitivities(p, ref, q, qd)
+    r1, g1, d_r, dLr = np.zeros(12), np.zeros(12), np.zeros(12), np.zeros(12)
     for level in range(2):
         fac = f_ode2 if level == 0 else f_ode2_t
         if fac == 0.0:
@@ -448,10 +473,51 @@ def coupled_jacobian(p, ref, q, qd, f_ode2, f_ode2_t, J):
         for i in range(12):
             h = (_H_RING if level == 0 else _H_RING_VEL)[0 if i % 6 < 3 else 1]
             x[n + i] += h
-            _coupled(p, ref, qp, qdp, f1, ld, re1)
+            A1, Go1, Gi1 = _rings(ref, qp, qdp, r1)
             x[n + i] -= h
-            for row in range(m):
-                J[row, n + i] -= fac * (f1[row] - f0[row]) / h
+            for c in range(12):
+                d_r[c] = (r1[c] - ring0[c]) / h
+            for row in range(n):
+                v = 0.0
+                for c in range(12):
+                    v += dF[row, c] * d_r[c]
+                J[row, n + i] -= fac * v
+            for r in range(12):
+                v = 0.0
+                for c in range(12):
+                    v += dL[r, c] * d_r[c]
+                dLr[r] = v
+            generalized_ring_forces(A_o, G_o, G_i, dLr, g[0:6], g[6:12])
+            generalized_ring_forces(A1, Go1, Gi1, L0, g1[0:6], g1[6:12])     # the map at the new pose
+            for r in range(12):
+                J[n + r, n + i] -= fac * (g[r] + (g1[r] - M0[r]) / h)
+
+
+@numba.njit(cache=True)
+def _ring_sensitivities(p, ref, q, qd):
+    """Forward differences of the bearing in the ring vector r (steps ``_H_RVEC``): dF (n, 12)
+    of the internal forces, dL (12, 12) of the ring loads; with r, the ring loads L0 and the
+    node forces M0 they map to at (q, qd)."""
+    n = q.shape[0] - 12
+    Nr = int(p[L.N])
+    ld, re = np.zeros((2, 4, Nr)), np.zeros((2, Nr, 13))
+    ring0, L0, L1 = np.zeros(12), np.zeros(12), np.zeros(12)
+    f0, f1, M0 = np.zeros(n + 12), np.zeros(n + 12), np.zeros(12)
+    A_o, G_o, G_i = _rings(ref, q, qd, ring0)
+    _bearing(p, q, qd, ring0, f0, L0, ld, re)
+    generalized_ring_forces(A_o, G_o, G_i, L0, M0[0:6], M0[6:12])
+    dF, dL = np.zeros((n, 12)), np.zeros((12, 12))
+    rp = ring0.copy()
+    for c in range(12):
+        h = _H_RVEC[c]
+        rp[c] += h
+        _bearing(p, q, qd, rp, f1, L1, ld, re)
+        rp[c] -= h
+        for row in range(n):
+            dF[row, c] = (f1[row] - f0[row]) / h
+        for row in range(12):
+            dL[row, c] = (L1[row] - L0[row]) / h
+    return dF, dL, ring0, L0, M0
 
 
 @numba.njit(cache=True)

@@ -92,7 +92,27 @@ def test_coupled_jacobian_matches_finite_differences():
                 Vp = QD.copy()
                 Vp[i] += h
                 Jd[:, i] -= fv * (F(Q, Vp) - f0) / h
-        assert np.abs(J - Jd).max() < 1e-7 * np.abs(Jd).max()
+        # roller and cage columns: the kernel's own forward differences, to round-off
+        assert np.abs(J[:, :162] - Jd[:, :162]).max() < 1e-7 * np.abs(Jd).max()
+        # ring columns go through the ring vector, with its own steps: to the truncation error
+        # of forward differences against central ones (1.5e-6 either way)
+        Jc = _central_ring_columns(F, Q, QD, 162, fq, fv)
+        assert np.abs(J[:, 162:] - Jc).max() < 5e-6 * np.abs(Jd).max()
+        assert np.abs(Jd[:, 162:] - Jc).max() < 5e-6 * np.abs(Jd).max()
+
+
+def _central_ring_columns(F, Q, QD, n, fq, fv):
+    """Central differences of -(fq dF/dq + fv dF/dqd) in the 12 ring coordinates from index n."""
+    Jc = np.zeros((len(Q), 12))
+    for k in range(12):
+        for fac, x, steps in ((fq, 0, kernels._H_RING), (fv, 1, kernels._H_RING_VEL)):
+            if fac:
+                h = steps[0 if k % 6 < 3 else 1]
+                plus, minus = [Q.copy(), QD.copy()], [Q.copy(), QD.copy()]
+                plus[x][n + k] += h
+                minus[x][n + k] -= h
+                Jc[:, k] -= fac * (F(*plus) - F(*minus)) / (2 * h)
+    return Jc
 
 
 def _loaded_ring(rng):
@@ -153,15 +173,8 @@ def test_reduced_coupled_jacobian_matches_finite_differences():
     assert np.abs(f0).max() > 5e4
     J = np.zeros((12, 12))
     kernels.coupled_jacobian(p, ref, Q, QD, 0.7, 0.3, J)
-    Jd = np.zeros((12, 12))
-    for i in range(12):
-        h = kernels._H_RING[0 if i % 6 < 3 else 1]
-        hv = kernels._H_RING_VEL[0 if i % 6 < 3 else 1]
-        Qp, Vp = Q.copy(), QD.copy()
-        Qp[i] += h
-        Vp[i] += hv
-        Jd[:, i] = -0.7 * (F(Qp, QD) - f0) / h - 0.3 * (F(Q, Vp) - f0) / hv
-    assert np.abs(J - Jd).max() < 1e-7 * np.abs(Jd).max()
+    Jc = _central_ring_columns(F, Q, QD, 0, 0.7, 0.3)
+    assert np.abs(J - Jc).max() < 5e-6 * np.abs(Jc).max()
     assert np.abs(J[8, 8]) > 1e9                    # the radial contact stiffness is in it
 
 
