@@ -60,14 +60,14 @@ def faulty_scenario(level: str, step: float | None = None, integrator: str | Non
 def kernel_evaluations_per_jacobian(f_ode2: float, f_ode2_t: float) -> int:
     """Bearing-kernel evaluations inside one dynamic-level ``coupled_jacobian`` call.
 
-    One unperturbed call, then per non-zero factor one call per roller coordinate type and
-    cage with a non-zero difference step (``kernels._H_POS``/``_H_VEL``, cage steps in
-    ``_H_CAGE`` where the kernel keeps them apart) and one per ring coordinate.
+    Two unperturbed calls (the element and the ring-vector sensitivities) and one per entry of
+    the ring vector (``kernels._H_RVEC``), then per non-zero factor one call per roller
+    coordinate type and cage with a non-zero difference step (``kernels._H_POS``/``_H_VEL``,
+    ``_H_CAGE``).
     """
-    cage = getattr(kernels, "_H_CAGE", ())
-    n_pos = sum(h != 0.0 for h in (*kernels._H_POS, *cage[:1])) + layout.N_RING
-    n_vel = sum(h != 0.0 for h in (*kernels._H_VEL, *cage[1:])) + layout.N_RING
-    return 1 + (n_pos if f_ode2 != 0.0 else 0) + (n_vel if f_ode2_t != 0.0 else 0)
+    n_pos = sum(h != 0.0 for h in (*kernels._H_POS, kernels._H_CAGE[0]))
+    n_vel = sum(h != 0.0 for h in (*kernels._H_VEL, kernels._H_CAGE[1]))
+    return 2 + len(kernels._H_RVEC) + (n_pos if f_ode2 != 0.0 else 0) + (n_vel if f_ode2_t != 0.0 else 0)
 
 
 @contextlib.contextmanager
@@ -301,8 +301,8 @@ def main(argv=None) -> dict:
         "kernel_speedup = numpy_kernel_us / numba_kernel_us; kernel_max_rel_difference = max |f_numba - f_numpy| "
         "/ max |f_numpy| over those states.",
         "kernel evaluations counted by wrapping bearing_udf.kernels.coupled_forces and coupled_jacobian in "
-        "this process (one evaluation per force call; per Jacobian call 1 + the coloured-difference "
-        "perturbations of kernels._H_POS/_H_VEL with non-zero step plus 12 ring coordinates each, for the "
+        "this process (one evaluation per force call; per Jacobian call 2 + 12 ring-vector perturbations + the "
+        "coloured-difference perturbations of kernels._H_POS/_H_VEL/_H_CAGE with non-zero step, for the "
         "non-zero factors f_ode2, f_ode2_t); the wrappers add a Python call each, so they run in a second, "
         "counted run of each case (*_counted_wall_s) and the timed run is not instrumented. dynamic_kernel_share = "
         "evaluations x numba_kernel_us / dynamic wall; *_kernel_entry_share = time measured inside the "
