@@ -25,7 +25,7 @@ def _offset(k, d0, f1, what):
 
 
 #: farthest a connector point may lie from the interface of a flexible body it is attached to [m]
-SNAP_DISTANCE = 0.35
+SNAP_DISTANCE = 0.5
 
 
 class Poses:

@@ -130,3 +130,18 @@ def test_default_body_modes_regression(name, axlebox_reduced):
     assert len(full) == len(golden["free_free_hz_full"])
     np.testing.assert_allclose(red[:len(full)], golden["free_free_hz_reduced"], rtol=1e-3)
     assert body.modes.shape[1] == golden["n_modes"]
+
+
+if __name__ == "__main__":
+    # regenerate the golden modes: python tests/flexbodies/test_flex_reduction.py [BODY ...]
+    import sys
+
+    sys.path.insert(0, str(Path(__file__).resolve().parents[2]))
+    data = json.loads(GOLDEN.read_text())
+    for name in sys.argv[1:] or ["wheelset", "axlebox", "frame"]:
+        b = _reduced(name)
+        full, red = _compare(b)
+        data[name] = {"n_modes": int(b.modes.shape[1]), "free_free_hz_reduced": red[:len(full)].tolist(),
+                      "free_free_hz_full": full.tolist()}
+        print(name, np.round(red[:len(full)], 1).tolist())
+    GOLDEN.write_text(json.dumps(data, indent=1) + "\n")

@@ -89,10 +89,10 @@ def test_connectors_go_to_the_nearest_interface_and_far_points_are_refused():
                                                                "far": np.array([0.0, -0.9, 0.0])})
     assert poses.marker(None, 7, (1.05, 0.8, 0.5)) == 11
     assert np.allclose(poses.point[11], (1.0, 0.9, 0.5))      # the marker's point is the interface centre
-    with pytest.raises(ValueError, match=r"lies 0\.6\d+ m from the nearest interface 'near'.*allowed 0\.35"):
+    with pytest.raises(ValueError, match=r"lies 0\.6\d+ m from the nearest interface 'near'.*allowed 0\.5"):
         poses.marker(None, 7, (1.0, 0.3, 0.5))
     assert poses.marker(None, 7, (1.0, 0.3, 0.5), within=np.inf) == 11
-    assert SNAP_DISTANCE == 0.35
+    assert SNAP_DISTANCE == 0.5
 
 
 def _coupled(flexible: bool, end_time: float = 0.012):
