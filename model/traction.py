@@ -49,8 +49,8 @@ class SpeedController:
         self.node = handles["nodes"]["carbody"]
         self.integral, self.t_last, self.torque = 0.0, 0.0, self.feed_forward(0.0)
         self.loads = []   # (load, sign): plain loads whose vector update() sets (no user function per residual)
-        for name in WHEELSETS:
-            ws, gb = handles["bodies"][name], handles["bodies"][f"gearbox{name[2:]}"]
+        for name in WHEELSETS:            # a flexible wheelset takes it on its gear-side (right) tread proxy
+            ws, gb = handles["contact_bodies"][name][-1], handles["bodies"][f"gearbox{name[2:]}"]
             for b, sign in ((ws, 1.0), (gb, -1.0)):
                 m = mbs.AddMarker(MarkerBodyRigid(bodyNumber=b, localPosition=[0.0, 0.0, 0.0]))
                 self.loads.append((mbs.AddLoad(LoadTorqueVector(markerNumber=m, loadVector=[0.0, sign * self.torque, 0.0])),

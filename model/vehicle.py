@@ -127,8 +127,8 @@ def build(mbs, sc: VehicleScenario, bearing="joint", table=None) -> dict:
         irr = RailIrregularity.fra(Irregularity(fra_class=i.fra_class, lambda_min=i.lambda_min, lambda_max=i.lambda_max,
                                                 length=i.length, dx=min(0.05, i.lambda_min / 4), seed=i.seed), i.fade_in)
     poses = Poses()
-    h = dict(bodies={}, nodes={}, modal_nodes={}, bearings={}, markers={}, wheelrail=None, statics=st, masses=masses,
-             table=tab, poses=poses, omega0=V0 / r0, flex=flex)
+    h = dict(bodies={}, nodes={}, modal_nodes={}, contact_bodies={}, bearings={}, markers={}, wheelrail=None,
+             statics=st, masses=masses, table=tab, poses=poses, omega0=V0 / r0, flex=flex)
     flexible = set(flex.names) if flex is not None else set()
     cb = v.carbody
     h["bodies"]["carbody"] = _body(mbs, poses, cb.mass, (cb.I_xx, cb.I_yy, cb.I_zz), (0.0, 0.0, cb.h_cg), V0,
@@ -146,13 +146,22 @@ def build(mbs, sc: VehicleScenario, bearing="joint", table=None) -> dict:
         z, phi, q_tr = static_contact(tab, sc.track, st.wheel[(w.name, 1)], st.wheel[(w.name, -1)])
         R = _roll(phi)
         centre = np.array([w.x, 0.0, z])
-        ws = _body(mbs, poses, wb.mass, (wb.I_xx, wb.I_yy, wb.I_xx), centre, V0, R, R[:, 1] * V0 / r0, axle_z=True,
-                   name=w.name)
+        if w.name in flexible:
+            ws = flex.add(mbs, poses, w.name, centre, R, V0, G_VEC, R[:, 1] * V0 / r0,
+                          forces=flex.wheelset_loads(w.name, st, masses, v, (0.0, v.gearbox.y_cg, 0.0)))
+            contact_bodies = flex.proxies[w.name]
+        else:
+            ws = _body(mbs, poses, wb.mass, (wb.I_xx, wb.I_yy, wb.I_xx), centre, V0, R, R[:, 1] * V0 / r0,
+                       axle_z=True, name=w.name)
+            contact_bodies = (ws,)
         h["bodies"][w.name] = ws
+        h["contact_bodies"][w.name] = contact_bodies
         q_tracks.append(q_tr)
         for side, s in SIDES.items():
             name = f"{w.name}_{side}"
-            p = centre + R @ np.array([0.0, s * dw, 0.0])
+            m_in = (flex.journal_markers[w.name][f"journal_{'left' if s > 0 else 'right'}"] if w.name in flexible
+                    else poses.marker(mbs, ws, centre + R @ np.array([0.0, s * dw, 0.0]), rigid=True))
+            p = poses.point[m_in]           # the journal (of a flexible wheelset: its interface centre)
             # a bearing model with clearance and contact compliance says how far its axle-box sits
             # below the journal under the static load (connect.static_drop), so it starts loaded
             drop = getattr(connect, "static_drop", None)
@@ -162,7 +171,7 @@ def build(mbs, sc: VehicleScenario, bearing="joint", table=None) -> dict:
             box = (flex.add(mbs, poses, box_name, pb, R, V0, G_VEC) if box_name in flexible
                    else _body(mbs, poses, ab.mass, (ab.I_xx, ab.I_yy, ab.I_zz), pb, V0, R, name=box_name))
             h["bodies"][box_name] = box
-            m_out, m_in = poses.marker(mbs, box, pb, rigid=True), poses.marker(mbs, ws, p, rigid=True)
+            m_out = poses.marker(mbs, box, pb, rigid=True)
             h["markers"][name] = dict(axlebox=m_out, journal=m_in)
             h["bearings"][name] = connect(mbs, name, m_out, m_in, V0 / r0)
             m_frame = poses.marker(mbs, bogie, (w.x, s * dw, r0), rigid=True)   # design point of the spring
@@ -176,9 +185,10 @@ def build(mbs, sc: VehicleScenario, bearing="joint", table=None) -> dict:
         h["bodies"][f"gearbox{w.name[2:]}"] = add_gearbox(mbs, poses, v.gearbox, w, ws, bogie, centre, V0, st,
                                                          _body)
     names = [w.name for w in wheelsets(v)]
-    h["wheelrail"] = RollingWheelsetsOnTrack(mbs, tab, sc.track, [mbs.GetObject(h["bodies"][w])["nodeNumber"]
-                                                                  for w in names], irr, sc.contact.fastsim_cells,
+    contact_nodes = [tuple(mbs.GetObject(b)["nodeNumber"] for b in h["contact_bodies"][w]) for w in names]
+    h["wheelrail"] = RollingWheelsetsOnTrack(mbs, tab, sc.track, contact_nodes, irr, sc.contact.fastsim_cells,
                                              q_tracks, names)
+    h["wheel_nodes"] = {w: c[0] for w, c in zip(names, contact_nodes)}   # Rxyz, body z = axle: spin and angle
     for n, xb in enumerate(bogie_x(v)):
         add_secondary(mbs, poses, sec, h["bodies"][f"bogie{n + 1}"], h["bodies"]["carbody"], xb, st.air_spring, n + 1)
     for k, b in h["bodies"].items():

@@ -1,6 +1,7 @@
-"""The front bogie's flexible bodies: its frame and its four axle-boxes as ObjectFFRFreducedOrder bodies from
-:mod:`flexbodies` (the reference paper, sec. 2.2), switched on by ``[vehicle.bogie] flexible`` and
-``[vehicle.axlebox] flexible``; each body's reduction options in ``[flexbodies.frame]`` / ``[flexbodies.axlebox]``
+"""The front bogie's flexible bodies: its frame, its two wheelsets and its four axle-boxes as ObjectFFRFreducedOrder
+bodies from :mod:`flexbodies` (the reference paper, sec. 2.2), switched on by ``[vehicle.bogie] flexible``,
+``[vehicle.wheelset] flexible`` and ``[vehicle.axlebox] flexible``; each body's reduction options in
+``[flexbodies.frame]`` / ``[flexbodies.wheelset]`` / ``[flexbodies.axlebox]``
 (:class:`flexbodies.config.BodyConfig`; its ``flexible = false`` gives the same mesh body rigid, for like-for-like
 comparisons).
 
@@ -8,7 +9,10 @@ A flexible body has its mesh's mass and inertia (statics and preloads follow the
 flexible frame carries the two traction motors that the rigid frame's mass includes as rigid point masses joined to
 its ``motor_*`` interfaces.  Connectors go to the nearest interface (:meth:`model.suspension.Poses.marker`).  A
 flexible axle-box hangs on the frame by two primary springs, one at each arm seat, each with half the primary
-stiffness, damping and preload; its bearing acts on the ``bearing_seat`` interface.
+stiffness, damping and preload; its bearing acts on the ``bearing_seat`` interface.  A flexible wheelset's wheel-rail
+contacts act on two rigid proxies (NodeRigidBodyRxyz, body z = axle, as track.rolling needs), one joined rigidly to
+each tread interface (``wheel_left``/``wheel_right``), each carrying its own wheel's contact; its bearings act on the
+``journal_*`` interfaces, the traction torque on the right proxy (the gear side).
 """
 from __future__ import annotations
 
@@ -18,12 +22,17 @@ import numpy as np
 from exudyn.itemInterface import MarkerBodyRigid, ObjectJointGeneric
 
 from common.config import Validated, param, section
+from flexbodies.bodies import DEFAULTS
 from flexbodies.config import BodyConfig
 
+from . import flex_statics
 from .vehicle_layout import BEARINGS
 from .vehicle_statics import Masses
 
 FRONT_WHEELSETS = ("ws1", "ws2")
+#: mass [kg] and inertia [kg m^2] of each tread proxy of a flexible wheelset (rigidly joined: it only adds to it)
+PROXY_MASS, PROXY_INERTIA = 1.0, 1e-2
+TREADS, JOURNALS = ("wheel_left", "wheel_right"), ("journal_left", "journal_right")
 #: where a flexible axle-box's acceleration is read [m, body frame]: the top of the housing above the bearing
 #: (flexbodies.geometry.AxleBox r_out = 0.16 m), where an accelerometer sits on a metro axle-box
 SENSOR = (0.0, 0.0, 0.16)
@@ -36,6 +45,7 @@ class FlexBodies(Validated):
     """Reduction options of the front bogie's flexible bodies and what the flexible frame carries."""
 
     frame: BodyConfig = section(BodyConfig)
+    wheelset: BodyConfig = section(BodyConfig)
     axlebox: BodyConfig = section(BodyConfig)
     motor_mass: float = param(558.5, "kg", "each of the two traction motors a flexible frame carries at its motor "
                               "mounts (the rigid frame's 2900 kg less the frame mesh's 1783 kg, halved)", ge=0)
@@ -47,6 +57,7 @@ class FlexBodies(Validated):
 def flexible_bodies(v) -> tuple[str, ...]:
     """Names of the bodies that come from :mod:`flexbodies` in vehicle ``v`` (model.vehicle_params.Vehicle)."""
     names = ("bogie1",) if v.bogie.flexible else ()
+    names += FRONT_WHEELSETS if v.wheelset.flexible else ()
     if v.axlebox.flexible:
         names += tuple(f"axlebox_{b}" for b in BEARINGS if b[:3] in FRONT_WHEELSETS)
     return names
@@ -60,12 +71,19 @@ class FlexSet:
 
         self.cfg: FlexBodies = sc.flexbodies
         self.names = flexible_bodies(sc.vehicle)
-        kinds = {"frame"} if "bogie1" in self.names else set()
-        kinds |= {"axlebox"} if any(n.startswith("axlebox") for n in self.names) else set()
-        self.body = {k: load_body(k, getattr(self.cfg, k)) for k in sorted(kinds)}
+        self.body = {k: load_body(k, getattr(self.cfg, k)) for k in sorted({self.kind(n) for n in self.names})}
+        if "wheelset" in self.body:
+            y = abs(float(self.centres("wheelset")["journal_left"][1]))
+            dw = sc.vehicle.wheelset.half_journal_span
+            if abs(y - dw) > 1e-3:
+                from common.config import fail
+                fail("vehicle.wheelset.half_journal_span", dw, f"must be the flexible wheelset mesh's journal centre "
+                     f"{y:.4f} m (within 1 mm) when vehicle.wheelset.flexible = true")
+        self.proxies = {}           # flexible wheelset name -> (left, right) tread proxy body numbers
+        self.journal_markers = {}   # flexible wheelset name -> {journal interface: marker on its proxy}
 
     def kind(self, name: str) -> str:
-        return "frame" if name.startswith("bogie") else "axlebox"
+        return "frame" if name.startswith("bogie") else "axlebox" if name.startswith("axlebox") else "wheelset"
 
     def centres(self, kind: str) -> dict:
         from flexbodies.body import interface_centres
@@ -75,12 +93,29 @@ class FlexSet:
         """Mesh masses of the flexible bodies and the motors on a flexible frame (for the statics)."""
         from flexbodies.fe import mass_properties
 
-        m = {n: mass_properties(self.body[self.kind(n)].fe)[0] for n in self.names}
+        m = {n: mass_properties(self.body[self.kind(n)].fe)[0] + (4 * PROXY_MASS if self.kind(n) == "wheelset" else 0)
+             for n in self.names}
         on_frame = {}
         if "bogie1" in self.names:
             c = self.centres("frame")
             on_frame[0] = [(self.cfg.motor_mass, float(c[k][0]), float(c[k][1])) for k in ("motor_front", "motor_rear")]
         return Masses(m, on_frame)
+
+    def wheelset_loads(self, name: str, st, masses, v, gear_point) -> dict:
+        """Static forces [N] (global, z up) on flexible wheelset ``name``'s interfaces from the load path ``st``
+        (model.vehicle_statics): its axle-boxes on the journals, the rails on the treads, each with its proxy's
+        weight, the gearbox on the interface nearest to ``gear_point`` [m, body frame] (where its bearings
+        attach)."""
+        from .vehicle_statics import G_ACC
+
+        c = self.centres("wheelset")
+        F = {f"journal_{'left' if s > 0 else 'right'}": np.array([0.0, 0.0, -(st.primary[(name, s)] + (masses.of(
+            v, f"axlebox_{name}_{'L' if s > 0 else 'R'}") + PROXY_MASS) * G_ACC)]) for s in (1, -1)}
+        for s, t in zip((1, -1), TREADS):
+            F[t] = np.array([0.0, 0.0, st.wheel[(name, s)] - PROXY_MASS * G_ACC])
+        gear = min(c, key=lambda k: np.linalg.norm(c[k] - np.asarray(gear_point)))
+        F[gear] = F.get(gear, np.zeros(3)) + np.array([0.0, 0.0, -st.gearbox_axle])
+        return F
 
     def sensor_modes(self, point=SENSOR) -> np.ndarray:
         """Rows (3, modes) of the axle-box's mode basis at the mesh node nearest to ``point`` [m] (body frame): a
@@ -105,7 +140,11 @@ class FlexSet:
         ss.staticSolver.verboseMode = 0
         solver.InitializeSolver(mbs, ss)
         sd, cur = mbs.systemData, exu.ConfigurationType.Current
-        nodes = list(handles["modal_nodes"].values())
+        # a wheelset stands on its tread proxies (joints: their forces are not in the ODE2 residual): its deflection
+        # comes with its creation (:meth:`add`)
+        nodes = [n for k, n in handles["modal_nodes"].items() if self.kind(k) != "wheelset"]
+        if not nodes:
+            return 0
         blocks = [np.arange(mbs.GetNodeODE2Index(n), mbs.GetNodeODE2Index(n) + mbs.GetNode(n)["numberOfODE2Coordinates"])
                   for n in nodes]
         idx = np.concatenate(blocks)
@@ -137,9 +176,12 @@ class FlexSet:
         """Whether any of the bodies is flexible (not the mesh body taken rigid)."""
         return any(getattr(self.cfg, self.kind(n)).flexible for n in self.names)
 
-    def add(self, mbs, poses, name: str, anchor, rotation, V0: float, gravity) -> int:
-        """Add flexible body ``name`` with its first interface's centre (the frame: its body origin) at the global
-        point ``anchor`` [m], orientation ``rotation``, speed V0 [m/s] along x; returns its body number."""
+    def add(self, mbs, poses, name: str, anchor, rotation, V0: float, gravity, omega=(0.0, 0.0, 0.0),
+            forces=None) -> int:
+        """Add flexible body ``name`` with its first interface's centre (frame, wheelset: its body origin) at the
+        global point ``anchor`` [m], orientation ``rotation``, speed V0 [m/s] along x, angular velocity ``omega``
+        [rad/s]; returns its body number.  A wheelset starts in its static deflection under ``forces``
+        {interface: F (3,) [N], global} and gravity, standing on its treads (model.flex_statics)."""
         from flexbodies.body import make_body
 
         kind = self.kind(name)
@@ -147,14 +189,52 @@ class FlexSet:
         R = np.asarray(rotation, float)
         c = self.centres(kind)
         origin = np.asarray(anchor, float) - (R @ c[body.names[0]] if kind == "axlebox" else 0.0)
-        f_top = cfg.fmax if cfg.fmax > 0 else {"frame": 300.0, "axlebox": 3000.0}[kind]
+        q0 = None
+        if kind == "wheelset" and cfg.flexible and forces is not None:
+            q0 = flex_statics.deflection(body, {k: R.T @ F for k, F in forces.items()}, R.T @ np.asarray(gravity))
+            T, Om = flex_statics.standing(body, q0, TREADS)
+            origin, R = origin + R @ T, flex_statics.rotate(R, Om)
+            c = {k: v + flex_statics.interface_motion(body, q0, k)[0] for k, v in c.items()}
+        f_top = cfg.fmax if cfg.fmax > 0 else DEFAULTS[kind].fmax
         beta = 2.0 * self.cfg.damping_ratio / (2.0 * np.pi * f_top)
         h = make_body(mbs, body, cfg.flexible, name, position=origin, rotation=R, velocity=(V0, 0.0, 0.0),
-                      gravity=gravity, stiffness_damping=beta)
+                      angular_velocity=omega, gravity=gravity, stiffness_damping=beta)
         poses.add_flexible(h, origin, R, c)
+        if q0 is not None:
+            mbs.SetNodeParameter(h.modal_node, "initialCoordinates", q0.tolist())
         if kind == "frame":
             self._motors(mbs, poses, h, origin, R, V0, gravity)
+        if kind == "wheelset":
+            made = {k: self._proxy(mbs, h, origin, R, V0, omega, gravity, k, q0) for k in (*TREADS, *JOURNALS)}
+            self.proxies[name] = tuple(made[t][0] for t in TREADS)
+            self.journal_markers[name] = {k: made[k][1] for k in JOURNALS}
+            poses.point.update({made[k][1]: poses.flex[h.obj][k][1] for k in JOURNALS})
         return h.obj
+
+    def _proxy(self, mbs, h, origin, R, V0, omega, gravity, tread: str, q0) -> tuple[int, int]:
+        """Rigid proxy of an interface (a tread, a journal): a NodeRigidBodyRxyz body whose body z is the axle,
+        placed where the rigid extension of the (deflected, ``q0``) interface ``tread`` puts the wheelset centre,
+        joined rigidly to it; returns (body, its marker at the interface, with the wheelset's axes)."""
+        import exudyn as exu
+        from exudyn.utilities import RigidBodyInertia
+
+        from .vehicle import AXLE_Z
+        c = self.centres("wheelset")[tread]
+        t, th = ((np.zeros(3), np.zeros(3)) if q0 is None
+                 else flex_statics.interface_motion(self.body["wheelset"], q0, tread))
+        R_t = flex_statics.rotate(R, th)
+        p = np.asarray(origin) + R @ (c + t) - R_t @ c
+        Rb = R_t @ AXLE_Z
+        b = mbs.CreateRigidBody(inertia=RigidBodyInertia(mass=PROXY_MASS, inertiaTensor=np.eye(3) * PROXY_INERTIA),
+                                referencePosition=list(p), referenceRotationMatrix=Rb.tolist(),
+                                initialVelocity=[V0, 0.0, 0.0], initialAngularVelocity=list(omega),
+                                gravity=list(gravity), nodeType=exu.NodeType.RotationRxyz, name=f"{h.name}_{tread}")
+        HT = np.eye(4)
+        HT[:3, :3], HT[:3, 3] = AXLE_Z.T, AXLE_Z.T @ self.centres("wheelset")[tread]
+        m = mbs.AddMarker(MarkerBodyRigid(bodyNumber=b, localHT=HT.tolist()))
+        mbs.AddObject(ObjectJointGeneric(markerNumbers=[h.markers[tread], m], constrainedAxes=[1] * 6,
+                                         name=f"{h.name}_{tread}_proxy"))
+        return b, m
 
     def _motors(self, mbs, poses, h, origin, R, V0, gravity) -> None:
         """The traction motors: rigid point masses (cuboid inertia 0.5 x 0.5 x 0.5 m) joined to the motor mounts."""

@@ -63,11 +63,8 @@ class BogieFrame(Validated):
 
 
 @dataclass(frozen=True)
-class WheelsetBody(_RigidOnly):
+class WheelsetBody(Validated):
     """Motored wheelset with its gear wheel (rigid); the bearings sit at the journal centres."""
-
-    WHY = ("a flexible wheelset needs the wheel-rail connector on its tread markers (track.rolling acts on a "
-           "rigid Rxyz wheelset node); not built yet")
 
     mass: float = param(1500.0, "kg", "wheelset with gear wheel [assumed, motored metro wheelset 1.4-1.6 t]", gt=0)
     I_xx: float = param(800.0, "kg m^2", "roll (and yaw) inertia [assumed]", gt=0)
@@ -75,7 +72,8 @@ class WheelsetBody(_RigidOnly):
     radius: float = param(0.42, "m", "nominal rolling radius [paper, Table 2: 420 mm]", "mm", gt=0.3, lt=0.6)
     half_journal_span: float = param(1.0, "m", "lateral distance of a bearing centre from the track centre "
                                      "(journal centres 2.0 m apart) [assumed, typical metro axle]", gt=0.6, lt=1.3)
-    flexible: bool = param(False, "-", "must be false: " + WHY)
+    flexible: bool = param(False, "-", _FLEX.format("wheelset") + "; half_journal_span must then be the mesh's "
+                           "journal centre (0.965 m for the default mesh)")
 
 
 @dataclass(frozen=True)

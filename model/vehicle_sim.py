@@ -79,7 +79,7 @@ def simulate(sc: VehicleScenario, bearing="joint", end_time: float | None = None
     T = sc.solver.end_time if end_time is None else end_time
     rec = {k: [] for k in ("t", "N", "Q", "Fy", "cb", "spin", "ws_vx", "angle", "torque")}
     ctrl, wr = h["controller"], h["wheelrail"]
-    ws_nodes = [h["nodes"][w] for w in WHEELSETS]
+    ws_nodes = [h["wheel_nodes"][w] for w in WHEELSETS]
     count = [0, 0]
 
     def pre_step(mbs_, _t):

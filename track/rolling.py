@@ -43,59 +43,82 @@ def rxyz(th):
 
 
 @numba.njit(cache=True)
-def wheelset_forces(q, qt, ref, Tl, Tr, grid, u_rail, mat, nx, irr_t, irr_s, irr_par, x_start, f, res):
-    """Generalized forces f (15) on [wheelset x, y, z, a, b, c (Rxyz, body z = axle), track q0..q8] for object
-    coordinates q, qt (without reference values ``ref``); res (2, N_OUT) per wheel (left, right).
-    grid = (y0, dy, phi0, dphi); mat = (G, nu, mu, c_n); irr_par = (dx, fade_in, enabled)."""
-    x = ref[:6] + q[:6]
-    pos = x[:3]
-    Rb, Gm = rxyz(x[3:6])
+def _wheel_pose(x, qt, k):
+    """Position, wheelset-contact frame R (column 1 = the axle), velocity, angular velocity and G of the Rxyz body
+    coordinates x[k:k+6] (with reference values), velocities qt[k:k+6]."""
+    Rb, Gm = rxyz(x[k + 3:k + 6])
     R = np.empty((3, 3))  # the frame wheel_contact expects: column 1 = the axle (body z)
     for i in range(3):
         R[i, 0], R[i, 1], R[i, 2] = Rb[i, 0], Rb[i, 2], -Rb[i, 1]
-    v = qt[:3].copy()
-    om = Gm @ qt[3:6]
+    return x[k:k + 3].copy(), R, qt[k:k + 3].copy(), Gm @ qt[k + 3:k + 6], Gm
+
+
+@numba.njit(cache=True)
+def pair_forces(q, qt, ref, o_r, Tl, Tr, grid, u_rail, mat, nx, irr_t, irr_s, irr_par, x_start, f, res):
+    """Generalized forces f on [left wheel body (6), right wheel body (6, only if o_r = 6), track q0..q8]: each
+    wheel's contact from its own body's Rxyz coordinates (x, y, z, a, b, c; body z = axle, reference values
+    ``ref`` (12): left, right), so a rigid wheelset (o_r = 0: one body for both wheels, 15 coordinates) and a
+    flexible one (o_r = 6: one rigid proxy per tread, 21 coordinates) share the kernel; res (2, N_OUT) per wheel
+    (left, right).  grid = (y0, dy, phi0, dphi); mat = (G, nu, mu, c_n); irr_par = (dx, fade_in, enabled); the
+    irregularity is sampled at the left body's x."""
+    x = q.copy()
+    x[:6] += ref[:6]
+    if o_r > 0:
+        x[6:12] += ref[6:12]
+    t0 = 6 + o_r
     off = np.zeros(8)
     if irr_par[2] > 0.0:
-        rail_offsets(irr_t, irr_s, irr_par[0], irr_par[1], pos[0], v[0], pos[0] - x_start, off)
-    for i in range(15):
+        rail_offsets(irr_t, irr_s, irr_par[0], irr_par[1], x[0], qt[0], x[0] - x_start, off)
+    for i in range(q.shape[0]):
         f[i] = 0.0
     rail = np.empty(3)
     rail_dot = np.empty(3)
     for w in range(2):
         side = 1 if w == 0 else -1
-        k = 3 * w
-        rail[0] = q[6 + k] + off[2 * w]
-        rail[1] = q[7 + k] + off[2 * w + 1]
-        rail[2] = q[8 + k]
-        rail_dot[0] = qt[6 + k] + off[4 + 2 * w]
-        rail_dot[1] = qt[7 + k] + off[5 + 2 * w]
-        rail_dot[2] = qt[8 + k]
+        b = 0 if w == 0 else o_r
+        pos, R, v, om, Gm = _wheel_pose(x, qt, b)
+        k = t0 + 3 * w
+        rail[0] = q[k] + off[2 * w]
+        rail[1] = q[k + 1] + off[2 * w + 1]
+        rail[2] = q[k + 2]
+        rail_dot[0] = qt[k] + off[4 + 2 * w]
+        rail_dot[1] = qt[k + 1] + off[5 + 2 * w]
+        rail_dot[2] = qt[k + 2]
         T = Tl if w == 0 else Tr
         r = res[w]
         wheel_contact(T, grid[0], grid[1], grid[2], grid[3], side, u_rail, mat[0], mat[1], mat[2], mat[3], nx,
                       pos, R, v, om, rail, rail_dot, r)
         for j in range(3):
-            f[j] += r[j]
-            f[6 + k + j] += r[6 + j]
-            f[3 + j] += Gm[0, j] * r[3] + Gm[1, j] * r[4] + Gm[2, j] * r[5]
+            f[b + j] += r[j]
+            f[k + j] += r[6 + j]
+            f[b + 3 + j] += Gm[0, j] * r[3] + Gm[1, j] * r[4] + Gm[2, j] * r[5]
+
+
+@numba.njit(cache=True)
+def wheelset_forces(q, qt, ref, Tl, Tr, grid, u_rail, mat, nx, irr_t, irr_s, irr_par, x_start, f, res):
+    """:func:`pair_forces` of a rigid wheelset: generalized forces f (15) on [wheelset x, y, z, a, b, c (Rxyz,
+    body z = axle), track q0..q8] for object coordinates q, qt (without reference values ``ref``, 6 or more)."""
+    r12 = np.zeros(12)
+    r12[:6] = ref[:6]
+    r12[6:] = ref[:6]
+    pair_forces(q, qt, r12, 0, Tl, Tr, grid, u_rail, mat, nx, irr_t, irr_s, irr_par, x_start, f, res)
 
 
 H_Q, H_V = 1e-8, 1e-6  # forward-difference steps for positions / angles and for velocities
 
 
 @numba.njit(cache=True)
-def wheelset_jacobian(q, qt, ref, Tl, Tr, grid, u_rail, mat, nx, irr_t, irr_s, irr_par, x_start, f_q, f_v, J):
-    """J = -(f_q df/dq + f_v df/dqt) of :func:`wheelset_forces` by forward differences (15 x 15).  The ballast
-    coordinates (12-14) do not enter the contact and x (0) only through the irregularity: their columns are
-    zero and skipped."""
+def pair_jacobian(q, qt, ref, o_r, Tl, Tr, grid, u_rail, mat, nx, irr_t, irr_s, irr_par, x_start, f_q, f_v, J):
+    """J = -(f_q df/dq + f_v df/dqt) of :func:`pair_forces` by forward differences (n x n, n = 15 + o_r).  The
+    ballast coordinates (last 3) do not enter the contact and the x of the bodies only through the irregularity:
+    their columns are zero and skipped."""
     n = q.shape[0]
     f0, f1 = np.zeros(n), np.zeros(n)
     res = np.zeros((2, N_OUT))
-    wheelset_forces(q, qt, ref, Tl, Tr, grid, u_rail, mat, nx, irr_t, irr_s, irr_par, x_start, f0, res)
+    pair_forces(q, qt, ref, o_r, Tl, Tr, grid, u_rail, mat, nx, irr_t, irr_s, irr_par, x_start, f0, res)
     qp, qtp = q.copy(), qt.copy()
     for j in range(n):
-        if j >= 12 or (j == 0 and irr_par[2] == 0.0):
+        if j >= n - 3 or ((j == 0 or (o_r > 0 and j == o_r)) and irr_par[2] == 0.0):
             continue
         for level in range(2):
             fac = f_q if level == 0 else f_v
@@ -106,47 +129,57 @@ def wheelset_jacobian(q, qt, ref, Tl, Tr, grid, u_rail, mat, nx, irr_t, irr_s, i
                 qp[j] += h
             else:
                 qtp[j] += h
-            wheelset_forces(qp, qtp, ref, Tl, Tr, grid, u_rail, mat, nx, irr_t, irr_s, irr_par, x_start, f1, res)
+            pair_forces(qp, qtp, ref, o_r, Tl, Tr, grid, u_rail, mat, nx, irr_t, irr_s, irr_par, x_start, f1, res)
             qp[j], qtp[j] = q[j], qt[j]
             for i in range(n):
                 J[i, j] -= fac * (f1[i] - f0[i]) / h
 
 
 @numba.njit(cache=True)
-def all_forces(q, qt, refs, Tl, Tr, grid, u_rail, mat, nx, irr_t, irr_s, irr_par, x_starts, f, res):
-    """:func:`wheelset_forces` of every wheelset k on the coordinates [15 k, 15 k + 15); res (n, 2, N_OUT)."""
+def all_forces(q, qt, refs, o_r, starts, Tl, Tr, grid, u_rail, mat, nx, irr_t, irr_s, irr_par, x_starts, f, res):
+    """:func:`pair_forces` of every wheelset k on the coordinates [starts[k], starts[k + 1]); res (n, 2, N_OUT)."""
     for k in range(refs.shape[0]):
-        wheelset_forces(q[15 * k:15 * k + 15], qt[15 * k:15 * k + 15], refs[k], Tl, Tr, grid, u_rail, mat, nx, irr_t,
-                        irr_s, irr_par, x_starts[k], f[15 * k:15 * k + 15], res[k])
+        a, b = starts[k], starts[k + 1]
+        pair_forces(q[a:b], qt[a:b], refs[k], o_r[k], Tl, Tr, grid, u_rail, mat, nx, irr_t, irr_s, irr_par,
+                    x_starts[k], f[a:b], res[k])
 
 
 @numba.njit(cache=True)
-def all_jacobians(q, qt, refs, Tl, Tr, grid, u_rail, mat, nx, irr_t, irr_s, irr_par, x_starts, f_q, f_v, J):
-    """The 15 x 15 diagonal blocks J[k] of :func:`all_forces` (wheelsets do not interact through the contact)."""
+def all_jacobians(q, qt, refs, o_r, starts, Tl, Tr, grid, u_rail, mat, nx, irr_t, irr_s, irr_par, x_starts, f_q, f_v,
+                  J):
+    """The diagonal blocks J[k] (upper left n_k x n_k of 21 x 21) of :func:`all_forces` (wheelsets do not interact
+    through the contact)."""
     for k in range(refs.shape[0]):
-        wheelset_jacobian(q[15 * k:15 * k + 15], qt[15 * k:15 * k + 15], refs[k], Tl, Tr, grid, u_rail, mat, nx, irr_t,
-                          irr_s, irr_par, x_starts[k], f_q, f_v, J[k])
+        a, b = starts[k], starts[k + 1]
+        pair_jacobian(q[a:b], qt[a:b], refs[k], o_r[k], Tl, Tr, grid, u_rail, mat, nx, irr_t, irr_s, irr_par,
+                      x_starts[k], f_q, f_v, J[k, :b - a, :b - a])
 
 
 class RollingWheelsetsOnTrack:
     """Track masses and wheel-rail contacts under rolling wheelsets: each of ``ws_nodes`` a NodeRigidBodyRxyz whose
-    body z axis is the axle (reference rotation Rx(-pi/2) for an axle along y), spinning about it.  All contacts
-    are one ObjectGenericODE2 on [ws_1, track_1, ws_2, track_2, ...] (one Python call per residual)."""
+    body z axis is the axle (reference rotation Rx(-pi/2) for an axle along y), spinning about it, or a pair of
+    such nodes (left, right): the rigid proxies of a flexible wheelset's two treads, each carrying its own wheel's
+    contact.  All contacts are one ObjectGenericODE2 on [ws_1 (or its pair), track_1, ws_2, ...] (one Python call
+    per residual)."""
 
     def __init__(self, mbs, table: ContactTable, track: TrackMasses, ws_nodes, irregularity: RailIrregularity | None = None,
                  fastsim_cells: int = 16, q_tracks=None, names=None):
         n = len(ws_nodes)
         self.mbs, self.tab, self.n = mbs, table, n
         self.names = list(names) if names is not None else [f"ws{k + 1}" for k in range(n)]
-        self.ws_nodes, self.nx = list(ws_nodes), int(fastsim_cells)
-        self.refs, self.x_starts = np.zeros((n, 15)), np.zeros(n)
+        self.ws_nodes = [tuple(wn) if isinstance(wn, (tuple, list)) else (wn,) for wn in ws_nodes]
+        self.nx = int(fastsim_cells)
+        self.refs, self.x_starts = np.zeros((n, 12)), np.zeros(n)
+        self.o_r = np.array([6 * (len(wn) - 1) for wn in self.ws_nodes], dtype=np.int64)
         for k, wn in enumerate(self.ws_nodes):
-            node = mbs.GetNode(wn)
-            if node["nodeType"] != "RigidBodyRxyz":
-                raise ValueError(f"{self.names[k]}: the wheelset node must be NodeRigidBodyRxyz (body z = axle), "
-                                 f"got {node['nodeType']}")
-            self.refs[k, :6] = node["referenceCoordinates"]
-            self.x_starts[k] = self.refs[k, 0] + node["initialCoordinates"][0]
+            for j, nd in enumerate(wn * (3 - len(wn))):          # (left, right): a rigid wheelset twice
+                node = mbs.GetNode(nd)
+                if node["nodeType"] != "RigidBodyRxyz":
+                    raise ValueError(f"{self.names[k]}: the wheelset node must be NodeRigidBodyRxyz (body z = axle), "
+                                     f"got {node['nodeType']}")
+                self.refs[k, 6 * j:6 * j + 6] = node["referenceCoordinates"]
+            self.x_starts[k] = self.refs[k, 0] + mbs.GetNode(wn[0])["initialCoordinates"][0]
+        self.starts = np.concatenate([[0], np.cumsum(15 + self.o_r)]).astype(np.int64)
         self.Tl, self.Tr = (np.ascontiguousarray(table.data[s]) for s in SIDES)
         self.grid = np.array([table.y[0], table.y[1] - table.y[0], table.phi[0], table.phi[1] - table.phi[0]])
         m = table.mat
@@ -167,20 +200,24 @@ class RollingWheelsetsOnTrack:
             mbs.AddObject(ObjectGenericODE2(nodeNumbers=[tn], massMatrix=M, stiffnessMatrix=K, dampingMatrix=C,
                                             name=f"{self.names[k]}_track_masses"))
             self.track_nodes.append(tn)
-        self._f, self.res, self._J = np.zeros(15 * n), np.zeros((n, 2, N_OUT)), np.zeros((n, 15, 15))
+        self.size = int(self.starts[-1])
+        self._f, self.res, self._J = np.zeros(self.size), np.zeros((n, 2, N_OUT)), np.zeros((n, 21, 21))
         mass = exu.MatrixContainer()
-        mass.SetWithSparseMatrix(np.zeros((0, 3)), numberOfRows=15 * n, numberOfColumns=15 * n, useDenseMatrix=False)
-        nodes = [x for pair in zip(self.ws_nodes, self.track_nodes) for x in pair]
+        mass.SetWithSparseMatrix(np.zeros((0, 3)), numberOfRows=self.size, numberOfColumns=self.size,
+                                 useDenseMatrix=False)
+        nodes = [x for wn, tn in zip(self.ws_nodes, self.track_nodes) for x in (*wn, tn)]
+        self._ltg = [(nd, 9 if j == len(wn) else 6) for wn, tn in zip(self.ws_nodes, self.track_nodes)
+                     for j, nd in enumerate((*wn, tn))]
         self.contact_object = mbs.AddObject(ObjectGenericODE2(
             nodeNumbers=nodes, massMatrix=mass, forceUserFunction=self._uf, jacobianUserFunction=self._uf_jacobian,
             name="wheelrail"))
 
     def _args(self):
-        return (self.refs, self.Tl, self.Tr, self.grid, self.u_rail, self.mat, self.nx, self.irr_t, self.irr_s,
+        return (self.refs, self.o_r, self.starts, self.Tl, self.Tr, self.grid, self.u_rail, self.mat, self.nx, self.irr_t, self.irr_s,
                 self.irr_par, self.x_starts)
 
     def forces(self, q, qt) -> np.ndarray:
-        """Generalized forces (15 n) for object coordinates q, qt; per-wheel results in :attr:`res`."""
+        """Generalized forces (:attr:`size`) for object coordinates q, qt; per-wheel results in :attr:`res`."""
         all_forces(np.asarray(q, float), np.asarray(qt, float), *self._args(), self._f, self.res)
         return self._f
 
@@ -188,7 +225,8 @@ class RollingWheelsetsOnTrack:
         return self.forces(q, q_t)
 
     def jacobian(self, q, qt, f_q: float, f_v: float) -> np.ndarray:
-        """Diagonal blocks (n, 15, 15) of -(f_q df/dq + f_v df/dqt) by forward differences."""
+        """Diagonal blocks (n, 21, 21; wheelset k's in the upper left 15 + o_r[k]) of -(f_q df/dq + f_v df/dqt) by
+        forward differences."""
         self._J[:] = 0.0
         all_jacobians(np.asarray(q, float), np.asarray(qt, float), *self._args(), float(f_q), float(f_v), self._J)
         return self._J
@@ -197,8 +235,9 @@ class RollingWheelsetsOnTrack:
         J = self.jacobian(q, q_t, f_ode2, f_ode2_t)
         k, rows, cols = np.nonzero(J)
         mc = exu.MatrixContainer()
-        mc.SetWithSparseMatrix(np.column_stack([15 * k + rows, 15 * k + cols, J[k, rows, cols]]),
-                               numberOfRows=15 * self.n, numberOfColumns=15 * self.n, useDenseMatrix=False)
+        o = self.starts[k]
+        mc.SetWithSparseMatrix(np.column_stack([o + rows, o + cols, J[k, rows, cols]]),
+                               numberOfRows=self.size, numberOfColumns=self.size, useDenseMatrix=False)
         return mc
 
     def evaluate(self, configuration=exu.ConfigurationType.Current, x=None, v=None) -> np.ndarray:
@@ -207,10 +246,9 @@ class RollingWheelsetsOnTrack:
         sd = self.mbs.systemData
         if x is None or v is None:
             x, v = np.asarray(sd.GetODE2Coordinates(configuration)), np.asarray(sd.GetODE2Coordinates_t(configuration))
-        if getattr(self, "_idx", None) is None or self._idx.size != 15 * self.n:   # after Assemble: fixed
-            self._idx = np.concatenate([np.arange(i, i + 6) if j % 2 == 0 else np.arange(i, i + 9) for j, i in
-                                        enumerate(self.mbs.GetNodeODE2Index(nd) for pair in
-                                                  zip(self.ws_nodes, self.track_nodes) for nd in pair)])
+        if getattr(self, "_idx", None) is None or self._idx.size != self.size:   # after Assemble: fixed
+            self._idx = np.concatenate([np.arange(i, i + c) for i, c in
+                                        ((self.mbs.GetNodeODE2Index(nd), c) for nd, c in self._ltg)])
         self.forces(x[self._idx], v[self._idx])
         return self.res.copy()
 

@@ -1,0 +1,62 @@
+"""Static deflection of a reduced flexible body under known interface loads (numpy; no Exudyn).
+
+A Craig-Bampton body (flexbodies.reduction.ReducedBody: mode basis Phi (3n, m), FE matrices K, M) floats on its
+first interface, which its modes hold fixed.  Under interface forces F_i [N] (body frame) spread over each
+interface's nodes by its surface weights, and gravity g [m/s^2] (body frame), the modal equilibrium is
+K_r q = Phi^T f with K_r = Phi^T K Phi.  A body that stands on other interfaces (a wheelset on its treads) is then
+moved rigidly (translation T, small rotation Omega, body frame) so that those interfaces keep their undeformed
+places on average: the rest of it (the journals) hangs from them, as in the real static state.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+
+def _skew(v) -> np.ndarray:
+    return np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])
+
+
+def deflection(body, forces: dict, gravity) -> np.ndarray:
+    """Modal coordinates q (m,) of ``body`` under ``forces`` {interface name: F (3,) [N]} and ``gravity`` (3,)
+    [m/s^2], both in the body frame (loads on the first interface go to its support and do not deform it)."""
+    n = len(body.fe.nodes)
+    f = body.fe.M @ np.tile(np.asarray(gravity, float), n)
+    for name, F in forces.items():
+        i = body.names.index(name)
+        for node, w in zip(body.nodes[i], body.weights[i]):
+            f[3 * node:3 * node + 3] += w * np.asarray(F, float)
+    K_r = body.modes.T @ (body.fe.K @ body.modes)
+    return np.linalg.solve(K_r, body.modes.T @ f)
+
+
+def interface_motion(body, q, name: str) -> tuple[np.ndarray, np.ndarray]:
+    """Rigid motion of interface ``name`` in the deflection q: translation t (3,) [m] of its weighted centre and
+    small rotation theta (3,) [rad] (least squares over its nodes, u = t + theta x (x - c))."""
+    i = body.names.index(name)
+    nodes, w = body.nodes[i], body.weights[i]
+    x = body.fe.nodes[nodes]
+    u = (body.modes[(3 * nodes[:, None] + np.arange(3)).ravel()] @ q).reshape(-1, 3)
+    c = w @ x
+    A = np.vstack([np.hstack([np.eye(3), -_skew(p - c)]) for p in x])
+    sol = np.linalg.lstsq(A, u.ravel(), rcond=None)[0]
+    return w @ u, sol[3:]
+
+
+def standing(body, q, names) -> tuple[np.ndarray, np.ndarray]:
+    """Rigid motion (T (3,) [m], Omega (3,) [rad], body frame, about the body origin) that brings the interfaces
+    ``names`` back to their undeformed centres on average (least squares, smallest norm: a rotation about the
+    line through two of them stays zero)."""
+    rows, rhs = [], []
+    for n in names:
+        c = body.fe.nodes[body.nodes[body.names.index(n)]].T @ body.weights[body.names.index(n)]
+        t, _ = interface_motion(body, q, n)
+        rows.append(np.hstack([np.eye(3), -_skew(c)]))
+        rhs.append(-t)
+    sol = np.linalg.lstsq(np.vstack(rows), np.concatenate(rhs), rcond=None)[0]
+    return sol[:3], sol[3:]
+
+
+def rotate(R, omega) -> np.ndarray:
+    """R (I + [omega]x), re-orthonormalised (small rotation omega [rad] in R's frame)."""
+    U, _, Vt = np.linalg.svd(np.asarray(R, float) @ (np.eye(3) + _skew(omega)))
+    return U @ Vt
