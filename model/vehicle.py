@@ -162,14 +162,16 @@ def build(mbs, sc: VehicleScenario, bearing="joint", table=None) -> dict:
             m_in = (flex.journal_markers[w.name][f"journal_{'left' if s > 0 else 'right'}"] if w.name in flexible
                     else poses.marker(mbs, ws, centre + R @ np.array([0.0, s * dw, 0.0]), rigid=True))
             p = poses.point[m_in]           # the journal (of a flexible wheelset: its interface centre)
+            # the axle-box follows the journal's static slope (a flexible axle bends: the journals tilt)
+            Rj = flex.frames[(w.name, f"journal_{'left' if s > 0 else 'right'}")] if w.name in flexible else R
             # a bearing model with clearance and contact compliance says how far its axle-box sits
             # below the journal under the static load (connect.static_drop), so it starts loaded
             drop = getattr(connect, "static_drop", None)
             box_name = f"axlebox_{name}"
             F_b = st.primary[(w.name, s)] + masses.of(v, box_name) * vehicle_statics.G_ACC
-            pb = p - R @ np.array([0.0, 0.0, drop(name, F_b) if drop is not None else 0.0])
-            box = (flex.add(mbs, poses, box_name, pb, R, V0, G_VEC) if box_name in flexible
-                   else _body(mbs, poses, ab.mass, (ab.I_xx, ab.I_yy, ab.I_zz), pb, V0, R, name=box_name))
+            pb = p - Rj @ np.array([0.0, 0.0, drop(name, F_b) if drop is not None else 0.0])
+            box = (flex.add(mbs, poses, box_name, pb, Rj, V0, G_VEC) if box_name in flexible
+                   else _body(mbs, poses, ab.mass, (ab.I_xx, ab.I_yy, ab.I_zz), pb, V0, Rj, name=box_name))
             h["bodies"][box_name] = box
             m_out = poses.marker(mbs, box, pb, rigid=True)
             h["markers"][name] = dict(axlebox=m_out, journal=m_in)

@@ -81,6 +81,7 @@ class FlexSet:
                      f"{y:.4f} m (within 1 mm) when vehicle.wheelset.flexible = true")
         self.proxies = {}           # flexible wheelset name -> (left, right) tread proxy body numbers
         self.journal_markers = {}   # flexible wheelset name -> {journal interface: marker on its proxy}
+        self.frames = {}            # (wheelset, interface) -> initial (deflected) frame of a proxied interface
 
     def kind(self, name: str) -> str:
         return "frame" if name.startswith("bogie") else "axlebox" if name.startswith("axlebox") else "wheelset"
@@ -205,16 +206,20 @@ class FlexSet:
         if kind == "frame":
             self._motors(mbs, poses, h, origin, R, V0, gravity)
         if kind == "wheelset":
-            made = {k: self._proxy(mbs, h, origin, R, V0, omega, gravity, k, q0) for k in (*TREADS, *JOURNALS)}
+            made = {k: self._proxy(mbs, h, origin, R, V0, omega, gravity, k, q0,
+                                   rigid_pose=(anchor, rotation) if k in TREADS else None) for k in (*TREADS, *JOURNALS)}
             self.proxies[name] = tuple(made[t][0] for t in TREADS)
             self.journal_markers[name] = {k: made[k][1] for k in JOURNALS}
             poses.point.update({made[k][1]: poses.flex[h.obj][k][1] for k in JOURNALS})
         return h.obj
 
-    def _proxy(self, mbs, h, origin, R, V0, omega, gravity, tread: str, q0) -> tuple[int, int]:
+    def _proxy(self, mbs, h, origin, R, V0, omega, gravity, tread: str, q0, rigid_pose=None) -> tuple[int, int]:
         """Rigid proxy of an interface (a tread, a journal): a NodeRigidBodyRxyz body whose body z is the axle,
-        placed where the rigid extension of the (deflected, ``q0``) interface ``tread`` puts the wheelset centre,
-        joined rigidly to it; returns (body, its marker at the interface, with the wheelset's axes)."""
+        joined rigidly to the (deflected, ``q0``) interface ``tread`` of the wheelset (floating frame ``origin``,
+        ``R``) by a marker with the interface's frame; returns (body, that marker).  The proxy sits where the
+        interface's rigid extension puts the wheelset centre, or at ``rigid_pose`` (position, rotation: a tread
+        proxy keeps the rigid wheelset's static contact pose, so the deflected tread's static camber does not
+        enter the contact table, only its motion does)."""
         import exudyn as exu
         from exudyn.utilities import RigidBodyInertia
 
@@ -222,18 +227,20 @@ class FlexSet:
         c = self.centres("wheelset")[tread]
         t, th = ((np.zeros(3), np.zeros(3)) if q0 is None
                  else flex_statics.interface_motion(self.body["wheelset"], q0, tread))
-        R_t = flex_statics.rotate(R, th)
-        p = np.asarray(origin) + R @ (c + t) - R_t @ c
-        Rb = R_t @ AXLE_Z
+        R_t = flex_statics.rotate(R, th)                       # the deflected interface's frame
+        p_t = np.asarray(origin) + R @ (c + t)                 # and its centre
+        p, R_p = (p_t - R_t @ c, R_t) if rigid_pose is None else (np.asarray(rigid_pose[0]), rigid_pose[1])
+        Rb = R_p @ AXLE_Z
         b = mbs.CreateRigidBody(inertia=RigidBodyInertia(mass=PROXY_MASS, inertiaTensor=np.eye(3) * PROXY_INERTIA),
                                 referencePosition=list(p), referenceRotationMatrix=Rb.tolist(),
                                 initialVelocity=[V0, 0.0, 0.0], initialAngularVelocity=list(omega),
                                 gravity=list(gravity), nodeType=exu.NodeType.RotationRxyz, name=f"{h.name}_{tread}")
         HT = np.eye(4)
-        HT[:3, :3], HT[:3, 3] = AXLE_Z.T, AXLE_Z.T @ self.centres("wheelset")[tread]
+        HT[:3, :3], HT[:3, 3] = Rb.T @ R_t, Rb.T @ (p_t - p)
         m = mbs.AddMarker(MarkerBodyRigid(bodyNumber=b, localHT=HT.tolist()))
         mbs.AddObject(ObjectJointGeneric(markerNumbers=[h.markers[tread], m], constrainedAxes=[1] * 6,
                                          name=f"{h.name}_{tread}_proxy"))
+        self.frames[(h.name, tread)] = R_t
         return b, m
 
     def _motors(self, mbs, poses, h, origin, R, V0, gravity) -> None:

@@ -39,7 +39,6 @@ def test_resolved_configuration_round_trips_through_toml(tmp_path):
     ({"speed": {"speed_kmh": 60.0}}, r"speed\.speed_kmh = 60\.0: unknown key.*speeds_kmh"),
     ({"speed": {"speeds_kmh": [0.0]}}, r"speed\.speeds_kmh = \[0\.0\]: with traction\.enabled = true every speed must be >= 1"),
     ({"vehicle": {"carbody": {"flexible": True}}}, r"vehicle\.carbody\.flexible = True: must stay false: the car body has no FE"),
-    ({"vehicle": {"wheelset": {"flexible": True}}}, r"vehicle\.wheelset\.flexible = True: must stay false: .*wheel-rail connector"),
     ({"flexbodies": {"frame": {"fmax": -1.0}}}, r"flexbodies\.frame\.fmax = -1\.0: must be >= 0"),
     ({"flexbodies": {"axlebox": {"mesh": "no/such/box.msh"}}},
      r"flexbodies\.axlebox\.mesh = 'no/such/box\.msh': must name an existing file"),

@@ -17,9 +17,10 @@ from model.vehicle_sim import simulate
 G = 9.81
 
 
-def hand_wheel_loads(v, y_c, frame_mass, motors):
+def hand_wheel_loads(v, y_c, frame_mass, motors, ws_mass=None, gear_y=None):
     """Q per wheel [N], BEARINGS order: bogie 1's frame has mass ``frame_mass`` [kg] and carries point masses
-    ``motors`` [(m, x, y)] relative to its centre; bogie 2 is the parameters' rigid frame."""
+    ``motors`` [(m, x, y)] relative to its centre, its wheelsets weigh ``ws_mass`` [kg] and carry their gearbox at
+    y = ``gear_y`` [m] (default: the parameters); bogie 2 is the parameters' rigid bogie."""
     gb, a, dw = v.gearbox, v.bogie.half_wheelbase, v.wheelset.half_journal_span
     F_link = gb.mass * G * gb.x_cg / gb.x_link
     F_axle = gb.mass * G - F_link
@@ -35,8 +36,9 @@ def hand_wheel_loads(v, y_c, frame_mass, motors):
             P_axle = P / 2 + M_pitch * np.sign(x_axle) / (2 * a)
             P_L = P_axle / 2 + (M_roll / 2) / (2 * dw)
             P_R = P_axle / 2 - (M_roll / 2) / (2 * dw)
-            W = [(P_L + v.axlebox.mass * G, dw), (P_R + v.axlebox.mass * G, -dw), (v.wheelset.mass * G, 0.0),
-                 (F_axle, gb.y_cg)]
+            front = n == 0 and ws_mass is not None
+            W = [(P_L + v.axlebox.mass * G, dw), (P_R + v.axlebox.mass * G, -dw),
+                 ((ws_mass if front else v.wheelset.mass) * G, 0.0), (F_axle, gear_y if front else gb.y_cg)]
             Q_L = sum(F * (y + y_c) for F, y in W) / (2 * y_c)
             loads += [Q_L, sum(F for F, _ in W) - Q_L]
     return np.array(loads)
@@ -77,6 +79,47 @@ def test_flexible_frame_wheel_loads_match_the_hand_calculation(standing_flexible
     # centred mass, the rear bogie is unchanged
     rigid = hand_wheel_loads(sc.vehicle, y_c, sc.vehicle.bogie.mass, [])
     assert Q[0] - Q[1] > rigid[0] - rigid[1] + 1e3
+
+
+def test_flexible_wheelsets_wheel_loads_match_the_hand_calculation():
+    """The car standing with flexible front wheelsets (their mesh's mass, the gearbox bearings on the nearest
+    interface, the right tread at y = -0.744 m): each wheel load against the hand calculation with those masses
+    and places; the wheelsets start deflected, standing on their treads (model.flex_statics)."""
+    from flexbodies.body import interface_centres
+    from flexbodies.config import load_body
+    from flexbodies.fe import mass_properties
+    from model.vehicle_flex import PROXY_MASS
+    from model.wheelrail_table import contact_table
+
+    sc = from_dict(VehicleScenario, {"speed": {"speeds_kmh": [0.0]}, "traction": {"enabled": False},
+                                     "solver": {"step": 1e-3},
+                                     "vehicle": {"wheelset": {"flexible": True, "half_journal_span": 0.965}}})
+    rec = simulate(sc, end_time=0.3, record_every=5)
+    ws = load_body("wheelset", sc.flexbodies.wheelset)
+    m_ws = mass_properties(ws.fe)[0] + 4 * PROXY_MASS
+    gear_y = interface_centres(ws)["wheel_right"][1]
+    y_c = abs(float(contact_table(sc.contact, sc.vehicle.wheelset.radius).lookup(1, 0.0, 0.0)[1]))
+    Q = rec.Q[rec.t >= 0.2].mean(axis=0)
+    ref = hand_wheel_loads(sc.vehicle, y_c, sc.vehicle.bogie.mass, [], m_ws, gear_y)
+    err = Q / ref - 1
+    assert rec.contact_status == 0
+    assert abs(m_ws - 992.0) < 1.0                          # docs/flexbodies.md: 988.0 kg, plus the proxies
+    # measured: front -0.125 / +0.121 %, rear (rigid, at this journal span) -0.112 / +0.112 %
+    assert np.all(np.abs(err) < 2e-3), dict(zip(BEARINGS, np.round(err * 100, 3)))
+
+
+def test_a_flexible_wheelset_needs_its_journal_span():
+    """Bad input: the bearings sit on the mesh's journals, so the journal span must be the mesh's (refused before
+    any simulation, naming the key)."""
+    import exudyn as exu
+
+    from common.config import ConfigError
+    from model.vehicle import build
+
+    sc = from_dict(VehicleScenario, {"vehicle": {"wheelset": {"flexible": True}}})
+    with pytest.raises(ConfigError, match=r"vehicle\.wheelset\.half_journal_span = 1\.0: must be the flexible "
+                                          r"wheelset mesh's journal centre 0\.9650 m"):
+        build(exu.SystemContainer().AddSystem(), sc)
 
 
 class _Handle:
