@@ -187,3 +187,33 @@ def test_flexible_axleboxes_start_in_their_static_deflection(flexible_and_rigid_
     flex, rigid = flexible_and_rigid_boxes
     for k in range(3):                                   # ws1_L, ws1_R, ws2_L: reduced bearings, smooth track
         assert _band(flex, k, 1000.0, 3500.0) == pytest.approx(_band(rigid, k, 1000.0, 3500.0), rel=0.5), k
+
+
+@pytest.mark.slow
+def test_whole_flexible_front_bogie_keeps_the_loads():
+    """Issue 6 (slow, about 10 min here): frame, wheelsets and axle-boxes of the front bogie flexible against the
+    same mesh bodies rigid, verify_theory's car for 12 ms: mean wheel loads within 0.5 %, the monitored box's
+    2-5 kHz acceleration changed by more than 20 %."""
+    import dataclasses
+
+    from common.config import load_toml
+    from model.coupled import CoupledScenario, simulate
+
+    base = load_toml(CoupledScenario, "scenarios/verify_theory.toml")
+    v = base.vehicle
+    v = dataclasses.replace(v, bogie=dataclasses.replace(v.bogie, flexible=True),
+                            wheelset=dataclasses.replace(v.wheelset, flexible=True, half_journal_span=0.965),
+                            axlebox=dataclasses.replace(v.axlebox, flexible=True))
+    runs = []
+    for flexible in (True, False):
+        fb = base.flexbodies
+        fb = dataclasses.replace(fb, **{k: dataclasses.replace(getattr(fb, k), flexible=flexible)
+                                        for k in ("frame", "wheelset", "axlebox")})
+        runs.append(simulate(dataclasses.replace(base, vehicle=v, flexbodies=fb), end_time=0.012))
+    flex, rigid = runs
+    late = flex.t >= 0.006
+    N_f, N_r = flex.wheel_N[late].mean(axis=0), rigid.wheel_N[late].mean(axis=0)
+    assert np.all(np.abs(N_f / N_r - 1) < 5e-3), N_f / N_r - 1
+    k = BEARINGS.index("ws2_R")
+    ratio = _band(flex, k, 2000.0, 5000.0) / _band(rigid, k, 2000.0, 5000.0)
+    assert abs(ratio - 1) > 0.2, ratio
