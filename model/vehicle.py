@@ -136,7 +136,8 @@ def build(mbs, sc: VehicleScenario, bearing="joint", table=None) -> dict:
     bf = v.bogie
     for n, xb in enumerate(bogie_x(v)):
         name = f"bogie{n + 1}"
-        h["bodies"][name] = (flex.add(mbs, poses, name, (xb, 0.0, bf.h_cg), np.eye(3), V0, G_VEC) if name in flexible
+        h["bodies"][name] = (flex.add(mbs, poses, name, (xb, 0.0, bf.h_cg), np.eye(3), V0, G_VEC,
+                                      forces=flex.frame_loads(st, v, n)) if name in flexible
                              else _body(mbs, poses, bf.mass, (bf.I_xx, bf.I_yy, bf.I_zz), (xb, 0.0, bf.h_cg), V0,
                                         name=name))
     wb, ab = v.wheelset, v.axlebox

@@ -33,6 +33,9 @@ FRONT_WHEELSETS = ("ws1", "ws2")
 #: mass [kg] and inertia [kg m^2] of each tread proxy of a flexible wheelset (rigidly joined: it only adds to it)
 PROXY_MASS, PROXY_INERTIA = 1.0, 1e-2
 TREADS, JOURNALS = ("wheel_left", "wheel_right"), ("journal_left", "journal_right")
+PADS = tuple(f"primary_{a}_{b}" for a in ("front", "rear") for b in ("left", "right"))
+#: the interfaces a body started in its static deflection stands on (they keep their undeformed places)
+STANDS_ON = {"wheelset": TREADS, "frame": PADS}
 #: where a flexible axle-box's acceleration is read [m, body frame]: the top of the housing above the bearing
 #: (flexbodies.geometry.AxleBox r_out = 0.16 m), where an accelerometer sits on a metro axle-box
 SENSOR = (0.0, 0.0, 0.16)
@@ -118,6 +121,27 @@ class FlexSet:
         F[gear] = F.get(gear, np.zeros(3)) + np.array([0.0, 0.0, -st.gearbox_axle])
         return F
 
+    def frame_loads(self, st, v, n: int) -> dict:
+        """Static forces [N] (global, z up) on bogie ``n``'s flexible frame's interfaces from the load path ``st``:
+        the primary springs on the pads, the air springs on the secondary seats, the gearbox links on the gearbox
+        mounts (the nearest to each link point), the motors' weight on their mounts."""
+        from .vehicle_layout import bogie_x, wheelsets
+        from .vehicle_statics import G_ACC
+
+        c, xb, z = self.centres("frame"), bogie_x(v)[n], np.array([0.0, 0.0, 1.0])
+        F = {f"secondary_{k}": -st.air_spring * z for k in ("left", "right")}
+        F.update({f"motor_{k}": -self.cfg.motor_mass * G_ACC * z for k in ("front", "rear")})
+        for w in wheelsets(v):
+            if w.bogie != n:
+                continue
+            ahead = "front" if w.x > xb else "rear"
+            for s_, side in ((1, "left"), (-1, "right")):
+                F[f"primary_{ahead}_{side}"] = st.primary[(w.name, s_)] * z
+            link = np.array([w.x - xb + w.toward * v.gearbox.x_link, v.gearbox.y_cg, 0.0])
+            mount = min((k for k in c if k.startswith("gearbox")), key=lambda k: np.linalg.norm(c[k] - link))
+            F[mount] = F.get(mount, np.zeros(3)) - st.gearbox_link * z
+        return F
+
     def sensor_modes(self, point=SENSOR) -> np.ndarray:
         """Rows (3, modes) of the axle-box's mode basis at the mesh node nearest to ``point`` [m] (body frame): a
         sensor there reads a_node + A Phi_s q_ddot (the rotation terms of the floating frame neglected)."""
@@ -141,9 +165,9 @@ class FlexSet:
         ss.staticSolver.verboseMode = 0
         solver.InitializeSolver(mbs, ss)
         sd, cur = mbs.systemData, exu.ConfigurationType.Current
-        # a wheelset stands on its tread proxies (joints: their forces are not in the ODE2 residual): its deflection
-        # comes with its creation (:meth:`add`)
-        nodes = [n for k, n in handles["modal_nodes"].items() if self.kind(k) != "wheelset"]
+        # a wheelset on its tread proxies and a frame carrying its motors hang on joints, whose forces are not in
+        # the ODE2 residual: their deflection comes with their creation (:meth:`add`, model.flex_statics)
+        nodes = [n for k, n in handles["modal_nodes"].items() if self.kind(k) not in STANDS_ON]
         if not nodes:
             return 0
         blocks = [np.arange(mbs.GetNodeODE2Index(n), mbs.GetNodeODE2Index(n) + mbs.GetNode(n)["numberOfODE2Coordinates"])
@@ -191,9 +215,9 @@ class FlexSet:
         c = self.centres(kind)
         origin = np.asarray(anchor, float) - (R @ c[body.names[0]] if kind == "axlebox" else 0.0)
         q0 = None
-        if kind == "wheelset" and cfg.flexible and forces is not None:
+        if kind in STANDS_ON and cfg.flexible and forces is not None:
             q0 = flex_statics.deflection(body, {k: R.T @ F for k, F in forces.items()}, R.T @ np.asarray(gravity))
-            T, Om = flex_statics.standing(body, q0, TREADS)
+            T, Om = flex_statics.standing(body, q0, STANDS_ON[kind])
             origin, R = origin + R @ T, flex_statics.rotate(R, Om)
             c = {k: v + flex_statics.interface_motion(body, q0, k)[0] for k, v in c.items()}
         f_top = cfg.fmax if cfg.fmax > 0 else DEFAULTS[kind].fmax
@@ -204,7 +228,7 @@ class FlexSet:
         if q0 is not None:
             mbs.SetNodeParameter(h.modal_node, "initialCoordinates", q0.tolist())
         if kind == "frame":
-            self._motors(mbs, poses, h, origin, R, V0, gravity)
+            self._motors(mbs, poses, h, origin, R, V0, gravity, q0)
         if kind == "wheelset":
             made = {k: self._proxy(mbs, h, origin, R, V0, omega, gravity, k, q0,
                                    rigid_pose=(anchor, rotation) if k in TREADS else None) for k in (*TREADS, *JOURNALS)}
@@ -243,8 +267,9 @@ class FlexSet:
         self.frames[(h.name, tread)] = R_t
         return b, m
 
-    def _motors(self, mbs, poses, h, origin, R, V0, gravity) -> None:
-        """The traction motors: rigid point masses (cuboid inertia 0.5 x 0.5 x 0.5 m) joined to the motor mounts."""
+    def _motors(self, mbs, poses, h, origin, R, V0, gravity, q0=None) -> None:
+        """The traction motors: rigid point masses (cuboid inertia 0.5 x 0.5 x 0.5 m) joined to the motor mounts,
+        placed on the mounts as the frame's deflection ``q0`` puts them."""
         import exudyn as exu
         from exudyn.utilities import InertiaCuboid
 
@@ -254,9 +279,11 @@ class FlexSet:
         for n, c in self.centres("frame").items():
             if not n.startswith("motor"):
                 continue
-            p = origin + R @ c
+            t, th = ((np.zeros(3), np.zeros(3)) if q0 is None
+                     else flex_statics.interface_motion(self.body["frame"], q0, n))
+            p, R_m = origin + R @ (c + t), flex_statics.rotate(R, th)
             b = mbs.CreateRigidBody(inertia=InertiaCuboid(m / 0.125, [0.5, 0.5, 0.5]), referencePosition=list(p),
-                                    referenceRotationMatrix=R.tolist(), initialVelocity=[V0, 0.0, 0.0],
+                                    referenceRotationMatrix=R_m.tolist(), initialVelocity=[V0, 0.0, 0.0],
                                     gravity=list(gravity), nodeType=exu.NodeType.RotationRxyz, name=f"{h.name}_{n}")
             mbs.AddObject(ObjectJointGeneric(markerNumbers=[h.markers[n], mbs.AddMarker(MarkerBodyRigid(bodyNumber=b))],
                                              constrainedAxes=[1] * 6, name=f"{h.name}_{n}_mount"))
