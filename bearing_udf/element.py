@@ -176,16 +176,16 @@ def add_bearing(mbs, bearing: Bearing, marker_outer: int, marker_inner: int, ome
     rm = layout.ring_masses(bearing)
     fit = layout.fit_stiffness(bearing) if level == "dynamic" else None
     v = [float(x) for x in velocity]
-    seats = [_node_seat(mbs, mk) for mk in (marker_outer, marker_inner)] if level == "reduced" else [None]
-    if all(seats):       # reduced level on Rxyz body nodes: the rings are part of those bodies
-        for (body, _, _), ring in zip(seats, ("outer", "inner")):
-            _add_ring_mass(mbs, body, rm[f"{ring}_mass"], rm[f"{ring}_inertia"])
-        (_, n_o, ref_o), (_, n_i, ref_i) = seats
-    else:
-        n_o, ref_o = _ring_body(mbs, marker_outer, rm["outer_mass"], rm["outer_inertia"], 0.0, v, fit,
-                                f"{name}_outer")
-        n_i, ref_i = _ring_body(mbs, marker_inner, rm["inner_mass"], rm["inner_inertia"], omega_i0, v, fit,
-                                f"{name}_inner")
+    rings = []
+    for marker, ring, omega in ((marker_outer, "outer", 0.0), (marker_inner, "inner", omega_i0)):
+        seat = _node_seat(mbs, marker) if level == "reduced" else None
+        if seat is not None:    # reduced level on an Rxyz body node: the ring is part of that body
+            _add_ring_mass(mbs, seat[0], rm[f"{ring}_mass"], rm[f"{ring}_inertia"])
+            rings.append(seat[1:])
+        else:
+            rings.append(_ring_body(mbs, marker, rm[f"{ring}_mass"], rm[f"{ring}_inertia"], omega, v, fit,
+                                    f"{name}_{ring}"))
+    (n_o, ref_o), (n_i, ref_i) = rings
     if level == "reduced":
         q0 = qd0 = np.zeros(0)
         nodes = [n_o, n_i]

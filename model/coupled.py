@@ -130,6 +130,7 @@ def simulate(sc: CoupledScenario, end_time: float | None = None, checkpoint: seg
                 return f"bearing {name}: {problem}"
         return ""
 
+    to_box = np.array([h["to_box"][b] for b in BEARINGS])
     extras = {"A": lambda m: np.concatenate([m.GetNodeOutput(b, _OVT.RotationMatrix, configuration=_CUR)
                                              for b in boxes]),
               "wheel": lambda m: wr.evaluate().reshape(-1, wr.res.shape[-1])[:, [9, 1]]}
@@ -159,7 +160,7 @@ def simulate(sc: CoupledScenario, end_time: float | None = None, checkpoint: seg
     def record(take: bool = False) -> CoupledRecord:
         out = rec.take() if take else rec.arrays()
         nt = len(out["t"])
-        A = out["A"].reshape(nt, 8, 3, 3)
+        A = out["A"].reshape(nt, 8, 3, 3) @ to_box        # node frame -> the axle-box frame (x, y = axle, z up)
         a = np.reshape(out["acc"], (nt, len(a_idx)))
         acc = np.einsum("nbji,nbj->nbi", A, a[:, :24].reshape(nt, 8, 3))
         for j, k in enumerate(modal):          # in the body frame the flexible part is Phi_s q_ddot

@@ -127,8 +127,8 @@ def build(mbs, sc: VehicleScenario, bearing="joint", table=None) -> dict:
         irr = RailIrregularity.fra(Irregularity(fra_class=i.fra_class, lambda_min=i.lambda_min, lambda_max=i.lambda_max,
                                                 length=i.length, dx=min(0.05, i.lambda_min / 4), seed=i.seed), i.fade_in)
     poses = Poses()
-    h = dict(bodies={}, nodes={}, modal_nodes={}, contact_bodies={}, bearings={}, markers={}, wheelrail=None,
-             statics=st, masses=masses, table=tab, poses=poses, omega0=V0 / r0, flex=flex)
+    h = dict(bodies={}, nodes={}, modal_nodes={}, contact_bodies={}, to_box={}, bearings={}, markers={},
+             wheelrail=None, statics=st, masses=masses, table=tab, poses=poses, omega0=V0 / r0, flex=flex)
     flexible = set(flex.names) if flex is not None else set()
     cb = v.carbody
     h["bodies"]["carbody"] = _body(mbs, poses, cb.mass, (cb.I_xx, cb.I_yy, cb.I_zz), (0.0, 0.0, cb.h_cg), V0,
@@ -172,8 +172,11 @@ def build(mbs, sc: VehicleScenario, bearing="joint", table=None) -> dict:
             F_b = st.primary[(w.name, s)] + masses.of(v, box_name) * vehicle_statics.G_ACC
             pb = p - Rj @ np.array([0.0, 0.0, drop(name, F_b) if drop is not None else 0.0])
             box = (flex.add(mbs, poses, box_name, pb, Rj, V0, G_VEC) if box_name in flexible
-                   else _body(mbs, poses, ab.mass, (ab.I_xx, ab.I_yy, ab.I_zz), pb, V0, Rj, name=box_name))
+                   else _body(mbs, poses, ab.mass, (ab.I_xx, ab.I_yy, ab.I_zz), pb, V0, Rj, axle_z=True,
+                              name=box_name))      # body z = axle: a reduced bearing's outer ring sits on its node
             h["bodies"][box_name] = box
+            # node frame -> the axle-box frame (x, y = axle, z up): a parameter box's node has body z = axle
+            h["to_box"][name] = np.eye(3) if box_name in flexible else AXLE_Z.T
             m_out = poses.marker(mbs, box, pb, rigid=True)
             h["markers"][name] = dict(axlebox=m_out, journal=m_in)
             h["bearings"][name] = connect(mbs, name, m_out, m_in, V0 / r0)
