@@ -11,6 +11,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from flexbodies.body import interface_centres
+
 
 def _skew(v) -> np.ndarray:
     return np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])
@@ -36,7 +38,7 @@ def interface_motion(body, q, name: str) -> tuple[np.ndarray, np.ndarray]:
     nodes, w = body.nodes[i], body.weights[i]
     x = body.fe.nodes[nodes]
     u = (body.modes[(3 * nodes[:, None] + np.arange(3)).ravel()] @ q).reshape(-1, 3)
-    c = w @ x
+    c = interface_centres(body)[name]
     A = np.vstack([np.hstack([np.eye(3), -_skew(p - c)]) for p in x])
     sol = np.linalg.lstsq(A, u.ravel(), rcond=None)[0]
     return w @ u, sol[3:]
@@ -47,8 +49,9 @@ def standing(body, q, names) -> tuple[np.ndarray, np.ndarray]:
     ``names`` back to their undeformed centres on average (least squares, smallest norm: a rotation about the
     line through two of them stays zero)."""
     rows, rhs = [], []
+    centres = interface_centres(body)
     for n in names:
-        c = body.fe.nodes[body.nodes[body.names.index(n)]].T @ body.weights[body.names.index(n)]
+        c = centres[n]
         t, _ = interface_motion(body, q, n)
         rows.append(np.hstack([np.eye(3), -_skew(c)]))
         rhs.append(-t)

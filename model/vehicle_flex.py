@@ -26,7 +26,7 @@ from flexbodies.bodies import DEFAULTS
 from flexbodies.config import BodyConfig
 
 from . import flex_statics
-from .vehicle_layout import BEARINGS
+from .vehicle_layout import BEARINGS, body_kind
 from .vehicle_statics import Masses
 
 FRONT_WHEELSETS = ("ws1", "ws2")
@@ -87,7 +87,9 @@ class FlexSet:
         self.frames = {}            # (wheelset, interface) -> initial (deflected) frame of a proxied interface
 
     def kind(self, name: str) -> str:
-        return "frame" if name.startswith("bogie") else "axlebox" if name.startswith("axlebox") else "wheelset"
+        """The flexbodies default body of vehicle body ``name``."""
+        k = body_kind(name)
+        return "frame" if k == "bogie" else k
 
     def centres(self, kind: str) -> dict:
         from flexbodies.body import interface_centres
@@ -157,7 +159,10 @@ class FlexSet:
         initial modal coordinates (``mbs`` assembled; it is assembled again).  Returns the iterations taken."""
         import exudyn as exu
 
-        if not self.cfg_flexible():
+        # a wheelset on its tread proxies and a frame carrying its motors hang on joints, whose forces are not in
+        # the ODE2 residual: their deflection comes with their creation (:meth:`add`, model.flex_statics)
+        nodes = [n for k, n in handles["modal_nodes"].items() if self.kind(k) not in STANDS_ON]
+        if not nodes:
             return 0
         solver = exu.MainSolverStatic()
         ss = exu.SimulationSettings()
@@ -165,13 +170,7 @@ class FlexSet:
         ss.staticSolver.verboseMode = 0
         solver.InitializeSolver(mbs, ss)
         sd, cur = mbs.systemData, exu.ConfigurationType.Current
-        # a wheelset on its tread proxies and a frame carrying its motors hang on joints, whose forces are not in
-        # the ODE2 residual: their deflection comes with their creation (:meth:`add`, model.flex_statics)
-        nodes = [n for k, n in handles["modal_nodes"].items() if self.kind(k) not in STANDS_ON]
-        if not nodes:
-            return 0
-        blocks = [np.arange(mbs.GetNodeODE2Index(n), mbs.GetNodeODE2Index(n) + mbs.GetNode(n)["numberOfODE2Coordinates"])
-                  for n in nodes]
+        blocks = [mbs.GetNodeODE2Index(n) + np.arange(mbs.GetNode(n)["numberOfODE2Coordinates"]) for n in nodes]
         idx = np.concatenate(blocks)
         q = np.array(sd.GetODE2Coordinates(cur))
 
@@ -196,10 +195,6 @@ class FlexSet:
             mbs.SetNodeParameter(node, "initialCoordinates", q[b].tolist())
         mbs.Assemble()
         return it
-
-    def cfg_flexible(self) -> bool:
-        """Whether any of the bodies is flexible (not the mesh body taken rigid)."""
-        return any(getattr(self.cfg, self.kind(n)).flexible for n in self.names)
 
     def add(self, mbs, poses, name: str, anchor, rotation, V0: float, gravity, omega=(0.0, 0.0, 0.0),
             forces=None) -> int:
@@ -228,62 +223,68 @@ class FlexSet:
         if q0 is not None:
             mbs.SetNodeParameter(h.modal_node, "initialCoordinates", q0.tolist())
         if kind == "frame":
-            self._motors(mbs, poses, h, origin, R, V0, gravity, q0)
+            self._motors(mbs, h, origin, R, V0, gravity, q0)
         if kind == "wheelset":
             made = {k: self._proxy(mbs, h, origin, R, V0, omega, gravity, k, q0,
-                                   rigid_pose=(anchor, rotation) if k in TREADS else None) for k in (*TREADS, *JOURNALS)}
+                                   rigid_pose=(anchor, rotation) if k in TREADS else None)
+                    for k in (*TREADS, *JOURNALS)}
             self.proxies[name] = tuple(made[t][0] for t in TREADS)
             self.journal_markers[name] = {k: made[k][1] for k in JOURNALS}
             poses.point.update({made[k][1]: poses.flex[h.obj][k][1] for k in JOURNALS})
         return h.obj
 
     def _proxy(self, mbs, h, origin, R, V0, omega, gravity, tread: str, q0, rigid_pose=None) -> tuple[int, int]:
-        """Rigid proxy of an interface (a tread, a journal): a NodeRigidBodyRxyz body whose body z is the axle,
-        joined rigidly to the (deflected, ``q0``) interface ``tread`` of the wheelset (floating frame ``origin``,
-        ``R``) by a marker with the interface's frame; returns (body, that marker).  The proxy sits where the
-        interface's rigid extension puts the wheelset centre, or at ``rigid_pose`` (position, rotation: a tread
-        proxy keeps the rigid wheelset's static contact pose, so the deflected tread's static camber does not
-        enter the contact table, only its motion does)."""
-        import exudyn as exu
+        """Rigid proxy of a wheelset interface (a tread, a journal): a NodeRigidBodyRxyz body whose body z is the
+        axle, joined to the (deflected, ``q0``) interface ``tread`` (:meth:`_joined`); returns (body, its joint
+        marker, which has the interface's frame).  The proxy sits where the interface's rigid extension puts the
+        wheelset centre, or at ``rigid_pose`` (position, rotation: a tread proxy keeps the rigid wheelset's static
+        contact pose, so the deflected tread's static camber does not enter the contact table, only its motion
+        does)."""
         from exudyn.utilities import RigidBodyInertia
 
         from .vehicle import AXLE_Z
         c = self.centres("wheelset")[tread]
-        t, th = ((np.zeros(3), np.zeros(3)) if q0 is None
-                 else flex_statics.interface_motion(self.body["wheelset"], q0, tread))
-        R_t = flex_statics.rotate(R, th)                       # the deflected interface's frame
-        p_t = np.asarray(origin) + R @ (c + t)                 # and its centre
+        p_t, R_t = self._deflected("wheelset", tread, origin, R, q0)
         p, R_p = (p_t - R_t @ c, R_t) if rigid_pose is None else (np.asarray(rigid_pose[0]), rigid_pose[1])
-        Rb = R_p @ AXLE_Z
-        b = mbs.CreateRigidBody(inertia=RigidBodyInertia(mass=PROXY_MASS, inertiaTensor=np.eye(3) * PROXY_INERTIA),
-                                referencePosition=list(p), referenceRotationMatrix=Rb.tolist(),
-                                initialVelocity=[V0, 0.0, 0.0], initialAngularVelocity=list(omega),
-                                gravity=list(gravity), nodeType=exu.NodeType.RotationRxyz, name=f"{h.name}_{tread}")
-        HT = np.eye(4)
-        HT[:3, :3], HT[:3, 3] = Rb.T @ R_t, Rb.T @ (p_t - p)
-        m = mbs.AddMarker(MarkerBodyRigid(bodyNumber=b, localHT=HT.tolist()))
-        mbs.AddObject(ObjectJointGeneric(markerNumbers=[h.markers[tread], m], constrainedAxes=[1] * 6,
-                                         name=f"{h.name}_{tread}_proxy"))
         self.frames[(h.name, tread)] = R_t
-        return b, m
+        return self._joined(mbs, h, tread, (p_t, R_t), (p, R_p @ AXLE_Z), RigidBodyInertia(
+            mass=PROXY_MASS, inertiaTensor=np.eye(3) * PROXY_INERTIA), V0, omega, gravity)
 
-    def _motors(self, mbs, poses, h, origin, R, V0, gravity, q0=None) -> None:
-        """The traction motors: rigid point masses (cuboid inertia 0.5 x 0.5 x 0.5 m) joined to the motor mounts,
+    def _motors(self, mbs, h, origin, R, V0, gravity, q0=None) -> None:
+        """The traction motors: rigid masses (cuboid inertia 0.5 x 0.5 x 0.5 m) joined to the motor mounts,
         placed on the mounts as the frame's deflection ``q0`` puts them."""
-        import exudyn as exu
         from exudyn.utilities import InertiaCuboid
 
         m = self.cfg.motor_mass
         if m == 0:
             return
-        for n, c in self.centres("frame").items():
-            if not n.startswith("motor"):
-                continue
-            t, th = ((np.zeros(3), np.zeros(3)) if q0 is None
-                     else flex_statics.interface_motion(self.body["frame"], q0, n))
-            p, R_m = origin + R @ (c + t), flex_statics.rotate(R, th)
-            b = mbs.CreateRigidBody(inertia=InertiaCuboid(m / 0.125, [0.5, 0.5, 0.5]), referencePosition=list(p),
-                                    referenceRotationMatrix=R_m.tolist(), initialVelocity=[V0, 0.0, 0.0],
-                                    gravity=list(gravity), nodeType=exu.NodeType.RotationRxyz, name=f"{h.name}_{n}")
-            mbs.AddObject(ObjectJointGeneric(markerNumbers=[h.markers[n], mbs.AddMarker(MarkerBodyRigid(bodyNumber=b))],
-                                             constrainedAxes=[1] * 6, name=f"{h.name}_{n}_mount"))
+        for n in self.centres("frame"):
+            if n.startswith("motor"):
+                at = self._deflected("frame", n, origin, R, q0)
+                self._joined(mbs, h, n, at, at, InertiaCuboid(m / 0.125, [0.5, 0.5, 0.5]), V0, (0.0, 0.0, 0.0),
+                             gravity)
+
+    def _deflected(self, kind: str, iface: str, origin, R, q0) -> tuple[np.ndarray, np.ndarray]:
+        """Global centre [m] and frame of interface ``iface`` of body ``kind`` placed at ``origin``, ``R`` in its
+        deflection ``q0`` (None: undeformed)."""
+        t, th = ((np.zeros(3), np.zeros(3)) if q0 is None
+                 else flex_statics.interface_motion(self.body[kind], q0, iface))
+        return np.asarray(origin) + R @ (self.centres(kind)[iface] + t), flex_statics.rotate(R, th)
+
+    def _joined(self, mbs, h, iface: str, at, pose, inertia, V0, omega, gravity) -> tuple[int, int]:
+        """A rigid body (NodeRigidBodyRxyz at ``pose`` = (position [m], rotation), ``inertia``) joined rigidly
+        (ObjectJointGeneric) to interface ``iface`` of the flexible body ``h`` by a marker at the interface's pose
+        ``at`` = (centre [m], frame); returns (body, marker)."""
+        import exudyn as exu
+
+        p, Rb = np.asarray(pose[0], float), np.asarray(pose[1], float)
+        p_t, R_t = at
+        b = mbs.CreateRigidBody(inertia=inertia, referencePosition=list(p), referenceRotationMatrix=Rb.tolist(),
+                                initialVelocity=[V0, 0.0, 0.0], initialAngularVelocity=list(omega),
+                                gravity=list(gravity), nodeType=exu.NodeType.RotationRxyz, name=f"{h.name}_{iface}")
+        HT = np.eye(4)
+        HT[:3, :3], HT[:3, 3] = Rb.T @ R_t, Rb.T @ (p_t - p)
+        m = mbs.AddMarker(MarkerBodyRigid(bodyNumber=b, localHT=HT.tolist()))
+        mbs.AddObject(ObjectJointGeneric(markerNumbers=[h.markers[iface], m], constrainedAxes=[1] * 6,
+                                         name=f"{h.name}_{iface}_joint"))
+        return b, m

@@ -40,6 +40,15 @@ def wheelsets(v: Vehicle) -> list[WheelsetPlace]:
     return out
 
 
+def body_kind(name: str) -> str:
+    """The kind of body ``name`` (bogie<n>, ws<i>, axlebox_ws<i>_<L|R>): its parameter table in
+    model.vehicle_params.Vehicle (bogie, wheelset, axlebox)."""
+    for prefix, kind in (("bogie", "bogie"), ("axlebox_", "axlebox"), ("ws", "wheelset")):
+        if name.startswith(prefix):
+            return kind
+    raise KeyError(f"body {name!r}: not a bogie, wheelset or axle-box")
+
+
 def bearing_name(wheelset: str, side: str) -> str:
     """``ws<i>_<L|R>``; refuses unknown names, naming the allowed ones."""
     name = f"{wheelset}_{side}"

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from .vehicle_layout import BEARINGS, WHEELSETS, bogie_x, wheelsets
+from .vehicle_layout import BEARINGS, WHEELSETS, bogie_x, body_kind, wheelsets
 from .vehicle_params import Vehicle
 
 G_ACC = 9.81
@@ -44,8 +44,7 @@ class Masses:
         """Mass [kg] of body ``name`` (without the point masses on a frame)."""
         if name in self.body:
             return self.body[name]
-        kind = "bogie" if name.startswith("bogie") else "axlebox" if name.startswith("axlebox") else "wheelset"
-        return getattr(v, kind).mass
+        return getattr(v, body_kind(name)).mass
 
 
 def total_mass(v: Vehicle, masses: Masses = Masses()) -> float:
