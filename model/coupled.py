@@ -19,6 +19,7 @@ from common.config import Validated, fail, param, section
 from . import segments
 from .bearing_results import bearing_datasets, journal_datasets, ring_states
 from .recorder import Recorder
+from .settle import settle_nodes
 from .divergence import CHECK_INTERVAL, DivergenceError, divergence
 from .rig_params import LEVEL_STEP
 from .vehicle import build
@@ -90,8 +91,10 @@ def assemble(SC, sc: CoupledScenario):
     if bset is not None:
         bset.finish(mbs)
     mbs.Assemble()
-    if h["flex"] is not None:
-        h["flex"].settle(mbs, h)
+    blocks = h["flex"].settle_blocks(mbs, h) if h["flex"] is not None else {}
+    if bset is not None:
+        blocks.update(bset.settle_blocks(mbs))
+    settle_nodes(mbs, blocks)            # flexible axle-boxes and dynamic bearings together: they load each other
     return mbs, h, (bset.elements if bset is not None else {})
 
 

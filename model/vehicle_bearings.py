@@ -16,7 +16,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from bearing_udf import element, loaddist
+from bearing_udf import element, layout, loaddist
 from bearing_udf.params import Bearing
 from common.config import Validated, fail, param
 
@@ -71,6 +71,26 @@ class BearingSet:
         N = b.geometry.N
         d_r = loaddist.solve(b, F_radial, 0.0, np.tile(2 * np.pi * np.arange(N) / N, (2, 1)))[0]
         return d_r + (2 * F_radial / b.dynamics.k_fit if self.cfg.level(name) == "dynamic" else 0.0)
+
+    def settle_blocks(self, mbs) -> dict:
+        """The coordinates of the dynamic-level bearings to start in static equilibrium
+        (:func:`model.settle.settle_nodes`), ``{node: indices}``: every roller's radial and axial position and both
+        rings' translations and tilts (``layout.load_coordinates``), with the axle-box and the journal held where
+        the vehicle placed them (:meth:`static_drop`).  Unsettled, the rings start at their markers with the fit
+        springs unloaded and the rollers at their nominal places between them: the axle-box then loses its bearing
+        load at the start and the rollers ring, which made the first 15 ms of a coupled run take Newton failures and
+        a Jacobian every step or two.  Reduced bearings need nothing: their rings are seated, their rollers
+        quasi-static."""
+        blocks = {}
+        for el in self.elements.values():
+            if el.level != "dynamic":
+                continue
+            local = layout.load_coordinates(int(el.params[layout.N]), el.level)
+            n = layout.n_coords(int(el.params[layout.N]), el.level)
+            blocks[el.node] = local[local < n]
+            for k, ring in enumerate(el.ring_nodes):
+                blocks[ring] = local[(local >= n + 6 * k) & (local < n + 6 * k + 6)] - n - 6 * k
+        return blocks
 
     def finish(self, mbs) -> None:
         """Add the shared object of the reduced bearings (before ``mbs.Assemble()``)."""

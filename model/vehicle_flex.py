@@ -39,8 +39,6 @@ STANDS_ON = {"wheelset": TREADS, "frame": PADS}
 #: where a flexible axle-box's acceleration is read [m, body frame]: the top of the housing above the bearing
 #: (flexbodies.geometry.AxleBox r_out = 0.16 m), where an accelerometer sits on a metro axle-box
 SENSOR = (0.0, 0.0, 0.16)
-#: forward-difference step of the settling Jacobian [m or rad per modal coordinate]
-SETTLE_STEP = 1e-8
 
 
 @dataclass(frozen=True)
@@ -151,50 +149,16 @@ class FlexSet:
         k = int(np.argmin(np.linalg.norm(b.fe.nodes - np.asarray(point), axis=1)))
         return b.modes[3 * k:3 * k + 3]
 
-    def settle(self, mbs, handles, iterations: int = 8, rtol: float = 1e-6) -> int:
-        """Start the flexible bodies statically deformed: with every other coordinate at its initial value, solve
-        the modal equilibrium r(q) = 0 of Exudyn's ODE2 right-hand side (elastic forces, gravity, connectors at the
-        deformed interfaces) by modified Newton with the forward-difference Jacobian of r over all modal coordinates
-        (the connectors are as stiff as the frame's softest modes, so K_r alone does not converge), then make q the
-        initial modal coordinates (``mbs`` assembled; it is assembled again).  Returns the iterations taken."""
-        import exudyn as exu
-
+    def settle_blocks(self, mbs, handles) -> dict:
+        """The coordinates to start statically deformed (:func:`model.settle.settle_nodes`): every modal coordinate
+        of the flexible bodies that hang on connectors, ``{modal node: indices}``.  Their equilibrium is that of
+        Exudyn's ODE2 right-hand side (elastic forces, gravity, connectors at the deformed interfaces) with the
+        forward-difference Jacobian over all modal coordinates: the connectors are as stiff as the frame's
+        softest modes, so K_r alone does not converge."""
         # a wheelset on its tread proxies and a frame carrying its motors hang on joints, whose forces are not in
         # the ODE2 residual: their deflection comes with their creation (:meth:`add`, model.flex_statics)
         nodes = [n for k, n in handles["modal_nodes"].items() if self.kind(k) not in STANDS_ON]
-        if not nodes:
-            return 0
-        solver = exu.MainSolverStatic()
-        ss = exu.SimulationSettings()
-        ss.solution.file.write = False
-        ss.staticSolver.verboseMode = 0
-        solver.InitializeSolver(mbs, ss)
-        sd, cur = mbs.systemData, exu.ConfigurationType.Current
-        blocks = [mbs.GetNodeODE2Index(n) + np.arange(mbs.GetNode(n)["numberOfODE2Coordinates"]) for n in nodes]
-        idx = np.concatenate(blocks)
-        q = np.array(sd.GetODE2Coordinates(cur))
-
-        def residual(x):
-            sd.SetODE2Coordinates(x.tolist(), cur)
-            solver.ComputeODE2RHS(mbs)
-            return np.asarray(solver.GetSystemResidual())[idx].copy()
-
-        r = residual(q)
-        J = np.empty((len(idx), len(idx)))
-        for j, k in enumerate(idx):
-            x = q.copy()
-            x[k] += SETTLE_STEP
-            J[:, j] = (residual(x) - r) / SETTLE_STEP
-        scale = max(np.abs(r).max(), 1.0)       # [N]: an already settled body stops at once
-        for it in range(1, iterations + 1):
-            q[idx] -= np.linalg.solve(J, r)
-            r = residual(q)
-            if np.abs(r).max() <= rtol * scale:
-                break
-        for node, b in zip(nodes, blocks):
-            mbs.SetNodeParameter(node, "initialCoordinates", q[b].tolist())
-        mbs.Assemble()
-        return it
+        return {n: np.arange(mbs.GetNode(n)["numberOfODE2Coordinates"]) for n in nodes}
 
     def add(self, mbs, poses, name: str, anchor, rotation, V0: float, gravity, omega=(0.0, 0.0, 0.0),
             forces=None) -> int:

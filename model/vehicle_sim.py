@@ -15,6 +15,7 @@ from dataclasses import dataclass
 import exudyn as exu
 import numpy as np
 
+from .settle import settle_nodes
 from .vehicle import build
 from .vehicle_flex import flexible_bodies
 from .vehicle_layout import WHEELSETS
@@ -103,7 +104,7 @@ def simulate(sc: VehicleScenario, bearing="joint", end_time: float | None = None
     mbs.SetPreStepUserFunction(pre_step)
     mbs.Assemble()
     if h["flex"] is not None:
-        h["flex"].settle(mbs, h)
+        settle_nodes(mbs, h["flex"].settle_blocks(mbs, h))
     ws_idx = np.array([mbs.GetNodeODE2Index(n) for n in ws_nodes])
     cb = mbs.GetNodeODE2Index(h["nodes"]["carbody"])
     cb_ref = np.asarray(mbs.GetNode(h["nodes"]["carbody"])["referenceCoordinates"], float)

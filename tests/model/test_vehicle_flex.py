@@ -138,7 +138,7 @@ def test_connectors_go_to_the_nearest_interface_and_far_points_are_refused():
     assert SNAP_DISTANCE == 0.5
 
 
-def _coupled(flexible: bool, end_time: float = 0.012):
+def _coupled(flexible: bool, end_time: float = 0.024):
     """verify_theory's car (60 km/h, smooth track, DTRBs) with the front axle-boxes from the flexbodies mesh,
     flexible or as the same mesh body rigid."""
     import dataclasses
@@ -169,20 +169,21 @@ def _band(rec, k, lo, hi, t0=0.004):
 def test_flexible_axleboxes_keep_the_loads_and_change_the_vibration_above_2khz(flexible_and_rigid_boxes):
     """Issue 6: the flexible bodies change the axle-box acceleration above their first flexible modes (the
     axle-box housing's, 2.65 kHz free-free; docs/flexbodies.md) and leave the quasi-static loads unchanged.  The
-    monitored ws2_R has the dynamic bearing, whose roller passes excite its box; measured band ratios flexible /
-    rigid 0.78 (0.5-1 kHz), 0.65 (2-3.5 kHz), 0.44 (3.5-5 kHz)."""
+    monitored ws2_R has the dynamic bearing, whose varying contact stiffness excites its box: on the flexible
+    housing the 2-5 kHz band is amplified near its mode, measured 4.0x the rigid box's (12-24 ms, both started
+    settled; 0.66x at 0.5-1 kHz)."""
     flex, rigid = flexible_and_rigid_boxes
     late = flex.t >= 0.006
     N_f, N_r = flex.wheel_N[late].mean(axis=0), rigid.wheel_N[late].mean(axis=0)
     assert np.all(np.abs(N_f / N_r - 1) < 1e-3), N_f / N_r - 1
     k = BEARINGS.index("ws2_R")
-    assert _band(flex, k, 2000.0, 5000.0) < 0.75 * _band(rigid, k, 2000.0, 5000.0)
+    assert _band(flex, k, 2000.0, 5000.0, t0=0.012) > 2.0 * _band(rigid, k, 2000.0, 5000.0, t0=0.012)
     for k in range(4, 8):                                # rear bogie: rigid parameter axle-boxes in both runs
         assert _band(flex, k, 2000.0, 5000.0) == pytest.approx(_band(rigid, k, 2000.0, 5000.0), rel=0.2), k
 
 
 def test_flexible_axleboxes_start_in_their_static_deflection(flexible_and_rigid_boxes):
-    """model.vehicle_flex.FlexSet.settle: started undeformed, the flexible boxes on reduced bearings rang at some
+    """model.vehicle_flex.FlexSet.settle_blocks: started undeformed, the flexible boxes on reduced bearings rang at some
     300x the rigid boxes' 1-3.5 kHz acceleration (35 against 0.11 m/s^2 rms); settled, they match them."""
     flex, rigid = flexible_and_rigid_boxes
     for k in range(3):                                   # ws1_L, ws1_R, ws2_L: reduced bearings, smooth track
