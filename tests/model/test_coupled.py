@@ -175,3 +175,31 @@ def test_fault_order_stands_above_the_healthy_bearing_in_the_axle_box_accelerati
         if faulty:
             assert res["axlebox_acc_FCO"] == pytest.approx(8.694, rel=0.03)
     assert amp[True] > 5 * amp[False], amp
+
+
+def test_dynamic_bearing_starts_in_static_equilibrium_with_the_stribeck_harris_distribution():
+    """model.settle / BearingSet.settle_blocks: at t = 0 the dynamic ws2_R (healthy) carries its axle-box's static
+    load (the primary spring's force plus the box's and the outer ring's weight, model.vehicle_statics) with the Stribeck/Harris roller
+    loads (bearing_udf.loaddist) and every loaded roller in balance.  Unsettled, the top roller carried 38 kN on
+    its inner contact alone.  Measured: load 0.05 % off, Q_max 0.19 % off, roller residual 1.8e-5 of Q_max."""
+    import exudyn as exu
+
+    from bearing_udf import layout, loaddist
+    from model.vehicle_statics import G_ACC, Masses
+
+    sc = CoupledScenario(bearings=Bearings(dynamic=("ws2_R",), faulty=""))
+    mbs, h, els = coupled.assemble(exu.SystemContainer(), sc)
+    el = els["ws2_R"]
+    i = el.coordinate_indices(mbs)
+    q, qd = (np.asarray(x)[i] for x in (mbs.systemData.GetODE2Coordinates(), mbs.systemData.GetODE2Coordinates_t()))
+    f, loads = el.evaluate(q, qd)
+    n = len(q) - 12
+    F_b = h["statics"].primary[("ws2", -1)] + Masses().of(sc.vehicle, "axlebox_ws2_R") * G_ACC
+    # the rollers hold up the outer ring against the box's load and the ring's own weight
+    assert f[n + 2] == pytest.approx(F_b + layout.ring_masses(sc.bearing)["outer_mass"] * G_ACC, rel=1e-3)
+    N = sc.bearing.geometry.N
+    Q_theory = loaddist.solve(sc.bearing, f[n + 2], 0.0, np.tile(2 * np.pi * np.arange(N) / N, (2, 1)))[2]
+    assert loads[:, 0].max(axis=1) == pytest.approx(Q_theory.max(axis=1), rel=5e-3)
+    loaded = np.concatenate([loads[j, 0] > 0.05 * loads[:, 0].max() for j in range(2)])
+    w_v = f[layout.load_coordinates(N)[:4 * N]].reshape(2, 2, N)          # rows x (w, v) x rollers
+    assert np.abs(w_v.transpose(1, 0, 2).reshape(2, -1)[:, loaded]).max() < 1e-4 * loads[:, 0].max()
