@@ -21,7 +21,7 @@ from .bearing_results import bearing_datasets, journal_datasets, ring_states
 from .recorder import Recorder
 from .settle import settle_nodes
 from .divergence import CHECK_INTERVAL, DivergenceError, divergence
-from .rig_params import LEVEL_STEP
+from .rig_params import DTRB_NEWTON_ATOL, LEVEL_STEP
 from .vehicle import build
 from .vehicle_bearings import BearingSet, Bearings
 from .vehicle_layout import BEARINGS
@@ -151,6 +151,8 @@ def simulate(sc: CoupledScenario, end_time: float | None = None, checkpoint: seg
 
     mbs.SetPreStepUserFunction(pre_step)
     ss = settings(sc, T, verbose)
+    if els:      # the rig's measured tolerance (mixed case, 0.1 s: 10 % faster than 1 N, loads within 0.03 % of 0.1 N)
+        ss.timeIntegration.newton.absoluteTolerance = DTRB_NEWTON_ATOL
     if solution_file is not None and sc.output.solution_period > 0:
         f = ss.solution.file
         f.write, f.name, f.writePeriod = True, str(solution_file), sc.output.solution_period

@@ -26,7 +26,7 @@ from . import segments
 from .bearing_results import ring_states
 from .divergence import CHECK_INTERVAL, DivergenceError, describe, divergence
 from .recorder import Recorder
-from .rig_params import INTEGRATORS, RigScenario
+from .rig_params import DTRB_NEWTON_ATOL, INTEGRATORS, RigScenario
 
 _OVT = exu.OutputVariableType
 _CUR = exu.ConfigurationType.Current
@@ -144,7 +144,7 @@ def simulate(sc: RigScenario, end_time: float | None = None, verbose: int | None
     ti.generalizedAlpha.spectralRadius = s.spectral_radius
     ti.verboseMode = 0 if verbose is None else verbose
     ti.newton.relativeTolerance = 1e-6
-    ti.newton.absoluteTolerance = 3.0        # residual [N]: 0.05 % on the peak loads against 0.1 (docs/bearing.md)
+    ti.newton.absoluteTolerance = DTRB_NEWTON_ATOL
     ti.newton.useModifiedNewton = True
     ti.newton.maxModifiedNewtonIterations = 4   # then a fresh Jacobian: fastest in a sweep of 2..8
     small = len(mbs.systemData.GetODE2Coordinates()) <= DENSE_MAX_COORDINATES

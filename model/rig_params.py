@@ -52,6 +52,10 @@ MIN_SAMPLES = 32
 #: tests/bearing/test_bearing_rig.py (halving the step moves peak loads and fault impulse < 2 %)
 LEVEL_STEP = {"dynamic": 2e-5, "reduced": 1e-4 / 3}
 LEVEL_INTEGRATOR = {"dynamic": "generalized_alpha", "reduced": "verlet"}
+#: Newton's absolute tolerance [N] (L2 norm of the residual) with DTRBs in the system: against 0.1 N the rig's peak
+#: loads move 0.04 / 0.05 % (docs/bearing.md), the coupled model's 0.03 % with its axle-box acceleration RMS equal
+#: to three digits (docs/coupled.md); 10 N would move the rig's fault impulse 0.4 %
+DTRB_NEWTON_ATOL = 3.0
 #: Exudyn integrator (``exudyn.DynamicSolverType``) of each ``Solver.integrator``
 INTEGRATORS = {"generalized_alpha": "GeneralizedAlpha", "verlet": "VelocityVerlet"}
 
