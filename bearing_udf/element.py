@@ -22,6 +22,8 @@ from dataclasses import dataclass
 import exudyn as exu
 import numpy as np
 from exudyn.itemInterface import (
+    LoadMassProportional,
+    MarkerBodyMass,
     MarkerBodyRigid,
     MarkerNodeRigid,
     NodeGenericODE2,
@@ -49,7 +51,8 @@ class DTRBElement:
 
     name: str
     params: np.ndarray
-    ref: np.ndarray          # reference coordinates of the outer and inner ring nodes (12)
+    ref: np.ndarray          # reference coordinates of the outer and inner ring nodes (12), then each ring
+                             # centre's offset [m] from its node in the node frame (3 + 3; kernels.ring_state)
     node: int                # rollers and cages (-1 at the reduced level)
     ring_nodes: tuple[int, int]
     ode2: int
@@ -75,8 +78,8 @@ class DTRBElement:
         reference pose."""
         n = len(q) - 12
         ring = np.zeros(12)
-        kernels.ring_state(self.ref[:6] + q[n:n + 6], qd[n:n + 6], self.ref[6:] + q[n + 6:],
-                           qd[n + 6:], ring)
+        kernels.ring_state(self.ref[:6] + q[n:n + 6], qd[n:n + 6], self.ref[6:12] + q[n + 6:],
+                           qd[n + 6:], self.ref[12:15], self.ref[15:18], ring)
         ring[11] -= self.ref[11] - self.ref[5]
         return ring
 
@@ -95,10 +98,10 @@ class DTRBElement:
         return rows[0][:, 2 * Nr:3 * Nr], rows[1][:, 4 * Nr], rows[1][:, 3 * Nr:4 * Nr]
 
 
-def _ring_body(mbs, marker, mass, inertia, omega, velocity, fit, name):
+def _ring_body(mbs, marker, mass, inertia, omega, velocity, gravity, fit, name):
     """Rigid ring on a node at the marker's initial pose, moving with ``velocity`` [m/s] and
-    turning at ``omega`` [rad/s] about the marker's y axis, tied to the marker by the fit spring
-    (or, ``fit`` None, by a rigid joint)."""
+    turning at ``omega`` [rad/s] about the marker's y axis, with its weight under ``gravity``
+    [m/s^2], tied to the marker by the fit spring (or, ``fit`` None, by a rigid joint)."""
     A_m = np.reshape(mbs.GetMarkerOutput(marker, _OVT.RotationMatrix, configuration=_REF), (3, 3))
     pos = np.asarray(mbs.GetMarkerOutput(marker, _OVT.Position, configuration=_REF))
     A_n = A_m @ NODE_IN_MARKER
@@ -108,50 +111,65 @@ def _ring_body(mbs, marker, mass, inertia, omega, velocity, fit, name):
     node = mbs.AddNode(NodeRigidBodyRxyz(referenceCoordinates=ref.tolist(), initialVelocities=[*velocity, *phi_dot],
                                          name=f"{name}_node"))
     body = mbs.AddObject(ObjectRigidBody(mass=mass, inertia=inertia, nodeNumber=node, name=name))
+    if np.any(np.asarray(gravity) != 0.0):
+        mbs.AddLoad(LoadMassProportional(markerNumber=mbs.AddMarker(MarkerBodyMass(bodyNumber=body)),
+                                         loadVector=[float(g) for g in gravity]))
     if fit is None:                 # marker on the ring in the outer marker's axes: a rigid seat
         HT = np.eye(4)
         HT[:3, :3] = NODE_IN_MARKER.T
         m_seat = mbs.AddMarker(MarkerBodyRigid(bodyNumber=body, localHT=HT.tolist()))
         mbs.AddObject(ObjectJointGeneric(markerNumbers=[marker, m_seat], constrainedAxes=[1] * 6, name=f"{name}_fit"))
-        return node, ref
+        return node, ref, np.zeros(3)
     m_ring = mbs.AddMarker(MarkerNodeRigid(nodeNumber=node))
     k_t, k_r, c_t, c_r = fit
     mbs.AddObject(ObjectConnectorRigidBodySpringDamper(
         markerNumbers=[marker, m_ring], stiffness=np.diag([k_t] * 3 + [k_r] * 3).tolist(),
         damping=np.diag([c_t] * 3 + [c_r] * 3).tolist(), rotationMarker1=NODE_IN_MARKER.T.tolist(),
         name=f"{name}_fit"))
-    return node, ref
+    return node, ref, np.zeros(3)
 
 
 def _node_seat(mbs, marker):
-    """``(body, node, reference coordinates)`` of the body that carries ``marker`` if a ring can
-    sit rigidly on that body's node: a MarkerBodyRigid at the node of an ObjectRigidBody (centre
-    of mass at its node) on a NodeRigidBodyRxyz whose axes are the marker's as ``NODE_IN_MARKER``
-    maps them (node z = bearing axis).  None where it does not apply; the ring then needs a body
-    and a joint of its own (:func:`_ring_body`)."""
+    """``(body, node, reference coordinates, centre offset)`` of the body that carries ``marker`` if
+    a ring can sit rigidly on that body: a MarkerBodyRigid on an ObjectRigidBody on a
+    NodeRigidBodyRxyz whose axes are the marker's as ``NODE_IN_MARKER`` maps them (node z =
+    bearing axis); the offset [m] is the marker's position relative to the node, in the node frame
+    (a wheelset's journal: half the journal span along the axle).  None where it does not apply;
+    the ring then needs a body and a joint of its own (:func:`_ring_body`)."""
     m = mbs.GetMarker(marker)
     if m["markerType"] != "BodyRigid":
         return None
     body = mbs.GetObject(m["bodyNumber"])
-    if body["objectType"] != "RigidBody" or np.any(np.asarray(body["centerOfMass"]) != 0.0):
+    if body["objectType"] != "RigidBody":
         return None
     node = body["nodeNumber"]
     if mbs.GetNode(node)["nodeType"] != "RigidBodyRxyz":
         return None
     A_m = np.reshape(mbs.GetMarkerOutput(marker, _OVT.RotationMatrix, configuration=_REF), (3, 3))
     A_n = np.reshape(mbs.GetNodeOutput(node, _OVT.RotationMatrix, configuration=_REF), (3, 3))
+    if np.max(np.abs(A_m @ NODE_IN_MARKER - A_n)) > 1e-12:
+        return None
     d = np.asarray(mbs.GetMarkerOutput(marker, _OVT.Position, configuration=_REF)) - np.asarray(
         mbs.GetNodeOutput(node, _OVT.Position, configuration=_REF))
-    if np.max(np.abs(A_m @ NODE_IN_MARKER - A_n)) > 1e-12 or np.max(np.abs(d)) > 1e-12:
-        return None
-    return m["bodyNumber"], node, np.asarray(mbs.GetNode(node)["referenceCoordinates"], float)
+    return m["bodyNumber"], node, np.asarray(mbs.GetNode(node)["referenceCoordinates"], float), A_n.T @ d
 
 
-def _add_ring_mass(mbs, body, mass, inertia):
-    """Add a ring's ``mass`` [kg] and ``inertia`` [kg m^2] (node frame, about the node) to ``body``."""
+def _add_ring_mass(mbs, body, mass, inertia, offset):
+    """Add a ring of ``mass`` [kg] and ``inertia`` [kg m^2] (node frame, about its centre: Exudyn's
+    6-vector Jxx, Jyy, Jzz, Jyz, Jxz, Jxy) centred at ``offset`` [m, node frame] to ``body``: its
+    centre of mass moves and its inertia about the node gains the ring's, with Steiner's term.
+    A centre of mass back within 1e-12 m of the node (both journals' rings) is set to the node,
+    which keeps Exudyn's faster path for a body without offset."""
     obj = mbs.GetObject(body)
-    mbs.SetObjectParameter(body, "mass", obj["mass"] + mass)
-    mbs.SetObjectParameter(body, "inertia", (np.asarray(obj["inertia"]) + inertia).tolist())
+    M, c, d = obj["mass"], np.asarray(obj["centerOfMass"], float), np.asarray(offset, float)
+    J = np.asarray(obj["inertia"], float) + np.asarray(inertia, float)
+    steiner = mass * (d @ d * np.eye(3) - np.outer(d, d))
+    J += np.array([steiner[0, 0], steiner[1, 1], steiner[2, 2], steiner[1, 2], steiner[0, 2], steiner[0, 1]])
+    c = (M * c + mass * d) / (M + mass)
+    c[np.abs(c) < 1e-12] = 0.0
+    mbs.SetObjectParameter(body, "mass", M + mass)
+    mbs.SetObjectParameter(body, "centerOfMass", c.tolist())
+    mbs.SetObjectParameter(body, "inertia", J.tolist())
 
 
 LEVELS = ("dynamic", "reduced")
@@ -162,10 +180,11 @@ LIST_MAX_COORDINATES = 24
 
 def add_bearing(mbs, bearing: Bearing, marker_outer: int, marker_inner: int, omega_i0: float,
                 name: str = "bearing", level: str = "dynamic", velocity=(0.0, 0.0, 0.0),
-                group: ReducedGroup | None = None) -> DTRBElement:
+                gravity=(0.0, 0.0, 0.0), group: ReducedGroup | None = None) -> DTRBElement:
     """Add one DTRB at fidelity ``level`` (``LEVELS``); rollers start in their pockets, rolling
     without slip at ``omega_i0`` [rad/s]; both rings start with the markers' translational
-    ``velocity`` [m/s] (global; a running vehicle's speed).
+    ``velocity`` [m/s] (global; a running vehicle's speed); ``gravity`` [m/s^2] gives rings of
+    their own their weight (a ring seated on a body weighs with it, under that body's gravity).
 
     Call before ``mbs.Assemble()``; the markers' reference poses place the rings.  A reduced
     bearing given a ``group`` joins that group's shared object (:class:`ReducedGroup`).
@@ -179,13 +198,13 @@ def add_bearing(mbs, bearing: Bearing, marker_outer: int, marker_inner: int, ome
     rings = []
     for marker, ring, omega in ((marker_outer, "outer", 0.0), (marker_inner, "inner", omega_i0)):
         seat = _node_seat(mbs, marker) if level == "reduced" else None
-        if seat is not None:    # reduced level on an Rxyz body node: the ring is part of that body
-            _add_ring_mass(mbs, seat[0], rm[f"{ring}_mass"], rm[f"{ring}_inertia"])
+        if seat is not None:    # reduced level on an Rxyz body: the ring is part of that body
+            _add_ring_mass(mbs, seat[0], rm[f"{ring}_mass"], rm[f"{ring}_inertia"], seat[3])
             rings.append(seat[1:])
         else:
-            rings.append(_ring_body(mbs, marker, rm[f"{ring}_mass"], rm[f"{ring}_inertia"], omega, v, fit,
+            rings.append(_ring_body(mbs, marker, rm[f"{ring}_mass"], rm[f"{ring}_inertia"], omega, v, gravity, fit,
                                     f"{name}_{ring}"))
-    (n_o, ref_o), (n_i, ref_i) = rings
+    (n_o, ref_o, d_o), (n_i, ref_i, d_i) = rings
     if level == "reduced":
         q0 = qd0 = np.zeros(0)
         nodes = [n_o, n_i]
@@ -195,7 +214,7 @@ def add_bearing(mbs, bearing: Bearing, marker_outer: int, marker_inner: int, ome
                                              initialCoordinates_t=qd0.tolist(), numberOfODE2Coordinates=len(q0),
                                              name=f"{name}_node")), n_o, n_i]
     n = len(q0)
-    ref = np.concatenate([ref_o, ref_i])
+    ref = np.concatenate([ref_o, ref_i, d_o, d_i])
     el = DTRBElement(name, p, ref, nodes[0] if n else -1, (n_o, n_i), -1, level)
     if group is not None and level == "reduced":
         group.members.append(el)                 # its object comes with group.finish(mbs)

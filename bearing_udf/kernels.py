@@ -314,38 +314,55 @@ def _mtv(M, x, y, z):
 
 
 @numba.njit(cache=True)
-def ring_state(x_o, xd_o, x_i, xd_i, ring):
-    """Fill the kernel's ring vector (``layout``) from total outer/inner ring node coordinates."""
+def _cross(a, b):
+    """a x b of two 3-tuples."""
+    return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
+
+
+@numba.njit(cache=True)
+def ring_state(x_o, xd_o, x_i, xd_i, d_o, d_i, ring):
+    """Fill the kernel's ring vector (``layout``) from total outer/inner ring node coordinates; each ring's centre
+    sits at ``d_o`` / ``d_i`` [m] from its node, in the node frame (a ring seated on a body whose node is
+    elsewhere: a wheelset's journal).  Returns A_o, G_o, G_i and the centres' offsets from the nodes in global
+    coordinates, a_o and a_i."""
     A_o, G_o = rotation_and_G(x_o[3:6])
     A_i, G_i = rotation_and_G(x_i[3:6])
-    wox, woy, woz = _mv(G_o, xd_o[3], xd_o[4], xd_o[5])
-    wix, wiy, wiz = _mv(G_i, xd_i[3], xd_i[4], xd_i[5])
-    dx, dy, dz = _mtv(A_o, x_i[0] - x_o[0], x_i[1] - x_o[1], x_i[2] - x_o[2])
-    wx, wy, wz = _mtv(A_o, wox, woy, woz)
-    vx, vy, vz = _mtv(A_o, xd_i[0] - xd_o[0], xd_i[1] - xd_o[1], xd_i[2] - xd_o[2])
+    wo = _mv(G_o, xd_o[3], xd_o[4], xd_o[5])
+    wi = _mv(G_i, xd_i[3], xd_i[4], xd_i[5])
+    a_o = _mv(A_o, d_o[0], d_o[1], d_o[2])
+    a_i = _mv(A_i, d_i[0], d_i[1], d_i[2])
+    u_o, u_i = _cross(wo, a_o), _cross(wi, a_i)       # the centres' velocities relative to their nodes
+    dx, dy, dz = _mtv(A_o, x_i[0] + a_i[0] - x_o[0] - a_o[0], x_i[1] + a_i[1] - x_o[1] - a_o[1],
+                      x_i[2] + a_i[2] - x_o[2] - a_o[2])
+    wx, wy, wz = _mtv(A_o, wo[0], wo[1], wo[2])
+    vx, vy, vz = _mtv(A_o, xd_i[0] + u_i[0] - xd_o[0] - u_o[0], xd_i[1] + u_i[1] - xd_o[1] - u_o[1],
+                      xd_i[2] + u_i[2] - xd_o[2] - u_o[2])
     vx, vy, vz = vx - (wy * dz - wz * dy), vy - (wz * dx - wx * dz), vz - (wx * dy - wy * dx)
     ax, ay, az = _mtv(A_o, A_i[0, 2], A_i[1, 2], A_i[2, 2])     # inner ring axis in the outer frame
-    rx, ry, rz = _mtv(A_o, wix - wox, wiy - woy, wiz - woz)
+    rx, ry, rz = _mtv(A_o, wi[0] - wo[0], wi[1] - wo[1], wi[2] - wo[2])
     # node frame (axis z) -> kernel frame (axis y): (x, y, z) -> (x, z, -y)
     ring[0], ring[1], ring[2] = dx, dz, -dy
     ring[3], ring[4] = -ay, -ax          # axis in kernel frame (ax, az, -ay) = e_y + (-tz, 0, tx)
     ring[5], ring[6], ring[7] = vx, vz, -vy
     ring[8], ring[9], ring[10] = rx, -ry, rz
     ring[11] = x_i[5] - x_o[5]
-    return A_o, G_o, G_i
+    return A_o, G_o, G_i, a_o, a_i
 
 
 @numba.njit(cache=True)
-def generalized_ring_forces(A_o, G_o, G_i, ring_load, f_o, f_i):
-    """Map kernel-frame loads (inner 0:6, outer 6:12, about the bearing centre) to node forces."""
+def generalized_ring_forces(A_o, G_o, G_i, a_o, a_i, ring_load, f_o, f_i):
+    """Map kernel-frame loads (inner 0:6, outer 6:12, about the bearing centre) to node forces; a centre at
+    ``a_o`` / ``a_i`` (global) from its node adds the moment of the force about the node."""
     for off in (0, 6):
         f = f_i if off == 0 else f_o
         G = G_i if off == 0 else G_o
+        a = a_i if off == 0 else a_o
         # kernel frame -> node frame: (x, y, z) -> (x, -z, y), then to global with A_o
         F = _mv(A_o, ring_load[off], -ring_load[off + 2], ring_load[off + 1])
         M = _mv(A_o, ring_load[off + 3], -ring_load[off + 5], ring_load[off + 4])
+        aF = _cross(a, F)
         f[0], f[1], f[2] = F
-        f[3], f[4], f[5] = _mtv(G, M[0], M[1], M[2])
+        f[3], f[4], f[5] = _mtv(G, M[0] + aF[0], M[1] + aF[1], M[2] + aF[2])
 
 
 @numba.njit(cache=True)
@@ -360,29 +377,30 @@ def _coupled(p, ref, q, qd, f, loads, reac):
     """Generalized forces of one bearing element with its two ring nodes.
 
     ``q``/``qd``: internal coordinates (``layout``; none at the reduced level) followed by the
-    outer and the inner ring's Rxyz node coordinates (6 + 6, displacements from ``ref``, the ring
-    nodes' reference coordinates, 12).  ``f`` receives all generalized forces; ``loads`` and
-    ``reac`` as in :func:`bearing_forces` (``reac`` untouched at the reduced level).  Returns
-    the outer ring's rotation and both rings' G matrices.
+    outer and the inner ring's Rxyz node coordinates (6 + 6, displacements from ``ref``: the ring
+    nodes' reference coordinates (12), then each ring centre's offset from its node in the node
+    frame (3 + 3; ``ring_state``), 18 in all).  ``f`` receives all generalized forces; ``loads``
+    and ``reac`` as in :func:`bearing_forces` (``reac`` untouched at the reduced level).  Returns
+    what :func:`ring_state` returns.
     """
     n = q.shape[0] - 12
     ring = np.zeros(12)
-    A_o, G_o, G_i = _rings(ref, q, qd, ring)
+    A_o, G_o, G_i, a_o, a_i = _rings(ref, q, qd, ring)
     ring_load = np.zeros(12)
     _bearing(p, q, qd, ring, f, ring_load, loads, reac)
-    generalized_ring_forces(A_o, G_o, G_i, ring_load, f[n:n + 6], f[n + 6:n + 12])
-    return A_o, G_o, G_i
+    generalized_ring_forces(A_o, G_o, G_i, a_o, a_i, ring_load, f[n:n + 6], f[n + 6:n + 12])
+    return A_o, G_o, G_i, a_o, a_i
 
 
 @numba.njit(cache=True)
 def _rings(ref, q, qd, ring):
     """Ring vector ``ring`` of element coordinates ``q``, ``qd`` (as :func:`_coupled`; spin
-    angle from the reference pose); returns A_o, G_o, G_i."""
+    angle from the reference pose); returns what :func:`ring_state` returns."""
     n = q.shape[0] - 12
     x_o, x_i = ref[0:6] + q[n:n + 6], ref[6:12] + q[n + 6:n + 12]
-    A_o, G_o, G_i = ring_state(x_o, qd[n:n + 6], x_i, qd[n + 6:n + 12], ring)
+    out = ring_state(x_o, qd[n:n + 6], x_i, qd[n + 6:n + 12], ref[12:15], ref[15:18], ring)
     ring[11] -= ref[11] - ref[5]
-    return A_o, G_o, G_i
+    return out
 
 
 @numba.njit(cache=True)
@@ -428,7 +446,7 @@ def coupled_jacobian(p, ref, q, qd, f_ode2, f_ode2_t, J):
     f0, f1 = np.zeros(m), np.zeros(m)
     ld = np.zeros((2, 4, Nr))
     re0, re1 = np.zeros((2, Nr, 13)), np.zeros((2, Nr, 13))
-    A_o, G_o, G_i = _coupled(p, ref, q, qd, f0, ld, re0)
+    A_o, G_o, G_i, a_o, a_i = _coupled(p, ref, q, qd, f0, ld, re0)
     g = np.zeros(12)
     J[:, :] = 0.0
     qp, qdp = q.copy(), qd.copy()
@@ -467,13 +485,13 @@ def coupled_jacobian(p, ref, q, qd, f_ode2, f_ode2_t, J):
                         dr = np.zeros(12)
                         for k2 in range(Nr):
                             dr += re1[j, k2, :12] - re0[j, k2, :12]
-                    generalized_ring_forces(A_o, G_o, G_i, dr, g[0:6], g[6:12])
+                    generalized_ring_forces(A_o, G_o, G_i, a_o, a_i, dr, g[0:6], g[6:12])
                     for i in range(12):
                         J[n + i, col] -= fac * g[i] / h
         for i in range(12):
             h = (_H_RING if level == 0 else _H_RING_VEL)[0 if i % 6 < 3 else 1]
             x[n + i] += h
-            A1, Go1, Gi1 = _rings(ref, qp, qdp, r1)
+            A1, Go1, Gi1, ao1, ai1 = _rings(ref, qp, qdp, r1)
             x[n + i] -= h
             for c in range(12):
                 d_r[c] = (r1[c] - ring0[c]) / h
@@ -487,8 +505,8 @@ def coupled_jacobian(p, ref, q, qd, f_ode2, f_ode2_t, J):
                 for c in range(12):
                     v += dL[r, c] * d_r[c]
                 dLr[r] = v
-            generalized_ring_forces(A_o, G_o, G_i, dLr, g[0:6], g[6:12])
-            generalized_ring_forces(A1, Go1, Gi1, L0, g1[0:6], g1[6:12])     # the map at the new pose
+            generalized_ring_forces(A_o, G_o, G_i, a_o, a_i, dLr, g[0:6], g[6:12])
+            generalized_ring_forces(A1, Go1, Gi1, ao1, ai1, L0, g1[0:6], g1[6:12])     # the map at the new pose
             for r in range(12):
                 J[n + r, n + i] -= fac * (g[r] + (g1[r] - M0[r]) / h)
 
@@ -503,9 +521,9 @@ def _ring_sensitivities(p, ref, q, qd):
     ld, re = np.zeros((2, 4, Nr)), np.zeros((2, Nr, 13))
     ring0, L0, L1 = np.zeros(12), np.zeros(12), np.zeros(12)
     f0, f1, M0 = np.zeros(n + 12), np.zeros(n + 12), np.zeros(12)
-    A_o, G_o, G_i = _rings(ref, q, qd, ring0)
+    A_o, G_o, G_i, a_o, a_i = _rings(ref, q, qd, ring0)
     _bearing(p, q, qd, ring0, f0, L0, ld, re)
-    generalized_ring_forces(A_o, G_o, G_i, L0, M0[0:6], M0[6:12])
+    generalized_ring_forces(A_o, G_o, G_i, a_o, a_i, L0, M0[0:6], M0[6:12])
     dF, dL = np.zeros((n, 12)), np.zeros((12, 12))
     rp = ring0.copy()
     for c in range(12):

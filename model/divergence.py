@@ -27,11 +27,13 @@ def describe(q, qd, el) -> str:
 
 
 def divergence(q, qd, el) -> str:
-    """Empty if the state is plausible, otherwise what diverged (cheap: called every step)."""
+    """Empty if the state is plausible, otherwise what diverged (cheap: called every
+    ``CHECK_INTERVAL``)."""
     if not math.isfinite(q.sum() + qd.sum()):          # scalar tests: numpy calls cost microseconds each
         bad = int(np.flatnonzero(~(np.isfinite(q) & np.isfinite(qd)))[0])
         return f"non-finite coordinate {bad} of the bearing element"
-    dx, dy, dz = (q[-6:-3] - q[-12:-9]).tolist()            # inner minus outer ring position
+    # inner minus outer ring centre (a ring seated on a wheelset node sits half the journal span from it)
+    dx, dy, dz = el.ring_state(q, qd)[:3].tolist()
     if max(abs(dx), abs(dy), abs(dz)) > MAX_RING_DISPLACEMENT:
         return f"penetration far beyond the physical range: {describe(q, qd, el)}"
     return ""

@@ -119,6 +119,9 @@ def build(mbs, sc: VehicleScenario, bearing="joint", table=None) -> dict:
     tab = contact_table(sc.contact, r0) if table is None else table
     flex = FlexSet(sc) if flexible_bodies(v) else None
     masses = flex.masses() if flex is not None else vehicle_statics.Masses()
+    rings = getattr(connect, "ring_masses", None)      # a bearing model's rings weigh on the axle-boxes and axles
+    if rings is not None:
+        masses = masses.plus(v, rings())
     st = vehicle_statics.solve(v, abs(float(tab.lookup(1, 0.0, 0.0)[1])), masses)
     irr = None
     if sc.irregularity.enabled:

@@ -21,6 +21,7 @@ from bearing_udf.params import Bearing
 from common.config import Validated, fail, param
 
 from .vehicle_layout import BEARINGS
+from .vehicle_statics import G_ACC
 
 
 @dataclass(frozen=True)
@@ -60,6 +61,7 @@ class BearingSet:
         """``velocity`` [m/s]: the vehicle's initial velocity (global), which the rings start with."""
         self.bearing, self.cfg, self.velocity = bearing, cfg, velocity
         self.elements: dict[str, element.DTRBElement] = {}
+        self.boxes: dict[str, int] = {}        # bearing name -> its rigid axle-box's Rxyz node
         self.group = element.ReducedGroup()
 
     def static_drop(self, name: str, F_radial: float) -> float:
@@ -72,17 +74,26 @@ class BearingSet:
         d_r = loaddist.solve(b, F_radial, 0.0, np.tile(2 * np.pi * np.arange(N) / N, (2, 1)))[0]
         return d_r + (2 * F_radial / b.dynamics.k_fit if self.cfg.level(name) == "dynamic" else 0.0)
 
+    def ring_masses(self) -> dict:
+        """Masses [kg] the rings add to the bodies (for the statics): each outer ring to its axle-box, the inner
+        rings to their wheelset; every ring has its weight (``element.add_bearing``'s gravity)."""
+        rm = layout.ring_masses(self.bearing)
+        out = {f"axlebox_{b}": rm["outer_mass"] for b in BEARINGS}
+        for b in BEARINGS:
+            out[b[:-2]] = out.get(b[:-2], 0.0) + rm["inner_mass"]
+        return out
+
     def settle_blocks(self, mbs) -> dict:
         """The coordinates of the dynamic-level bearings to start in static equilibrium
         (:func:`model.settle.settle_nodes`), ``{node: indices}``: every roller's radial and axial position and both
-        rings' translations and tilts (``layout.load_coordinates``), with the axle-box and the journal held where
-        the vehicle placed them (:meth:`static_drop`).  Unsettled, the rings start at their markers with the fit
+        rings' translations and tilts (``layout.load_coordinates``), and a rigid axle-box's pose, with the journal
+        and the bogie frame held where the vehicle placed them (the box near its :meth:`static_drop`).  Unsettled, the rings start at their markers with the fit
         springs unloaded and the rollers at their nominal places between them: the axle-box then loses its bearing
         load at the start and the rollers ring, which made the first 15 ms of a coupled run take Newton failures and
         a Jacobian every step or two.  Reduced bearings need nothing: their rings are seated, their rollers
         quasi-static."""
         blocks = {}
-        for el in self.elements.values():
+        for name, el in self.elements.items():
             if el.level != "dynamic":
                 continue
             local = layout.load_coordinates(int(el.params[layout.N]), el.level)
@@ -90,6 +101,8 @@ class BearingSet:
             blocks[el.node] = local[local < n]
             for k, ring in enumerate(el.ring_nodes):
                 blocks[ring] = local[(local >= n + 6 * k) & (local < n + 6 * k + 6)] - n - 6 * k
+            if name in self.boxes:         # a rigid axle-box settles onto the bearing against its primary springs
+                blocks[self.boxes[name]] = np.arange(6)
         return blocks
 
     def finish(self, mbs) -> None:
@@ -99,6 +112,9 @@ class BearingSet:
     def __call__(self, mbs, name, marker_outer, marker_inner, omega0):
         b = self.bearing if name == self.cfg.faulty else without_faults(self.bearing)
         el = element.add_bearing(mbs, b, marker_outer, marker_inner, omega0, name=name, level=self.cfg.level(name),
-                                 velocity=self.velocity, group=self.group)
+                                 velocity=self.velocity, gravity=(0.0, 0.0, -G_ACC), group=self.group)
         self.elements[name] = el
+        box = mbs.GetObject(mbs.GetMarker(marker_outer)["bodyNumber"])
+        if box["objectType"] == "RigidBody" and mbs.GetNode(box["nodeNumber"])["nodeType"] == "RigidBodyRxyz":
+            self.boxes[name] = box["nodeNumber"]
         return el.ring_nodes

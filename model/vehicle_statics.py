@@ -46,6 +46,10 @@ class Masses:
             return self.body[name]
         return getattr(v, body_kind(name)).mass
 
+    def plus(self, v: Vehicle, extra: dict) -> "Masses":
+        """These masses with ``extra`` [kg] added per body name (what the bearings' rings bring)."""
+        return Masses({**self.body, **{n: self.of(v, n) + m for n, m in extra.items()}}, self.on_frame)
+
 
 def total_mass(v: Vehicle, masses: Masses = Masses()) -> float:
     """Mass of the car [kg] (8 axle-boxes, 4 wheelsets and gearboxes, 2 frames with what they carry, car body)."""

@@ -5,6 +5,10 @@ import pytest
 from bearing_udf import kernels, layout, reference
 from bearing_udf.params import Bearing, Fault
 
+#: ring node reference coordinates of the kernel tests: both rings at the origin with node z along the global y
+#: axis (Rxyz angles -pi/2, 0, 0), their centres at their nodes (offsets 0)
+RING_REF = np.r_[0, 0, 0, -np.pi / 2, 0, 0, 0, 0, 0, -np.pi / 2, 0, 0, np.zeros(6)]
+
 
 def _random_state(p, rng):
     q, qd = layout.initial_state(p, 39.7)
@@ -56,7 +60,7 @@ def test_coupled_jacobian_matches_finite_differences():
     b = Bearing(fault=Fault(enabled=True))
     p = layout.pack(b)
     q, qd, _ = _random_state(p, np.random.default_rng(7))
-    ref = np.array([0, 0, 0, -np.pi / 2, 0, 0, 0, 0, 0, -np.pi / 2, 0, 0.0])
+    ref = RING_REF.copy()
     x_ring = np.array([0, 0, 0, 0, 0, 0, 1e-6, -2e-6, 1.2e-5, 1e-5, -2e-5, 0.4])
     v_ring = np.array([0, 0, 0, 0, 0, 0, 1e-3, 0, -2e-3, 0, 0, 39.7])
     Q, QD = np.r_[q, x_ring], np.r_[qd, v_ring]
@@ -158,9 +162,12 @@ def test_reduced_kernel_is_the_stribeck_harris_model_and_its_rollers_are_in_equi
         assert np.abs(radial).max() < 1e-9 * Q.max() and np.abs(axial).max() < 1e-9 * Q.max()
 
 
-def test_reduced_coupled_jacobian_matches_finite_differences():
+@pytest.mark.parametrize("arm", [0.0, 0.965])
+def test_reduced_coupled_jacobian_matches_finite_differences(arm):
+    # arm: the inner ring seated on a wheelset node half the journal span away (element._node_seat)
     p = layout.pack(Bearing(fault=Fault(enabled=True)))
-    ref = np.array([0, 0, 0, -np.pi / 2, 0, 0, 0, 0, 0, -np.pi / 2, 0, 0.0])
+    ref = RING_REF.copy()
+    ref[17] = arm
     Q = np.array([0, 0, 0, 0, 0, 0, 1e-6, -2e-6, 2.6e-5, 1e-5, -2e-5, 0.4])
     QD = np.array([0, 0, 0, 0, 0, 0, 1e-3, 0, -2e-3, 0, 0, 39.7])
 
@@ -214,7 +221,7 @@ def test_group_kernels_equal_the_single_bearing_kernels():
     pa, pb = layout.pack(Bearing(fault=Fault(enabled=True))), layout.pack(Bearing())
     P = np.zeros((2, len(pa)))
     P[0], P[1, :len(pb)] = pa, pb
-    ref = np.array([0, 0, 0, -np.pi / 2, 0, 0, 0, 0, 0, -np.pi / 2, 0, 0.0])
+    ref = RING_REF.copy()
     refs = np.array([ref, ref + 0.1])
     q = np.array([0, 0, 0, 0, 0, 0, 1e-6, -2e-6, 2.6e-5, 1e-5, -2e-5, 0.02] * 2)
     qd = np.array([0, 0, 0, 0, 0, 0, 1e-3, 0, -2e-3, 0, 0, 39.7] * 2)
@@ -239,3 +246,31 @@ def test_triplets_are_the_non_zero_entries_row_by_row():
     k = kernels.triplets(J, out)
     rows, cols = np.nonzero(J)
     assert np.array_equal(out[:k], np.column_stack([rows, cols, J[rows, cols]]))
+
+
+def test_ring_centred_off_its_node_is_the_rigid_body_transport_of_a_centred_ring():
+    """kernels.ring_state / generalized_ring_forces with a centre offset d (node frame): the same bearing as a ring
+    node placed at the centre, x + A d, moving with v + omega x (A d) (rigid-body kinematics), with the node's
+    generalized moment gaining the moment of the ring force about the node, G^T ((A d) x F)."""
+    p = layout.pack(Bearing(fault=Fault(enabled=True)))
+    d = np.array([0.01, -0.02, 0.965])
+    Q = np.array([0, 0, 0, 0, 0, 0, 1e-6, -2e-6, 2.6e-5, 1e-5, -2e-5, 0.4])
+    QD = np.array([0, 0, 0, 0, 0, 0, 1e-3, 0, -2e-3, 0.01, -0.02, 39.7])
+    seated = RING_REF.copy()
+    seated[15:18] = d
+    A, G = kernels.rotation_and_G(RING_REF[9:12] + Q[9:12])
+    a = A @ d
+    centred_q, centred_qd = Q.copy(), QD.copy()
+    centred_q[6:9] += a
+    centred_qd[6:9] += np.cross(G @ QD[9:12], a)
+    out = []
+    for ref, q, qd in ((seated, Q, QD), (RING_REF, centred_q, centred_qd)):
+        f, ring = np.zeros(12), np.zeros(12)
+        kernels.coupled_forces(p, ref, q, qd, f, np.zeros((2, 4, 20)), np.zeros((2, 20, 13)))
+        kernels._rings(ref, q, qd, ring)
+        out.append((f, ring))
+    (f_s, r_s), (f_c, r_c) = out
+    assert np.abs(f_c).max() > 5e4
+    assert np.allclose(r_s, r_c, rtol=1e-12, atol=1e-15)
+    assert np.allclose(f_s[:9], f_c[:9], rtol=1e-9, atol=1e-6)
+    assert np.allclose(f_s[9:], f_c[9:] + G.T @ np.cross(a, f_c[6:9]), rtol=1e-9, atol=1e-6)

@@ -12,10 +12,10 @@ from common.config import load_toml
 from model import coupled
 from model.bearing_summary import BearingCase, distribution_error
 from model.coupled import CoupledScenario
-from model.vehicle_bearings import Bearings
+from model.vehicle_bearings import Bearings, BearingSet
 from model.vehicle_layout import BEARINGS
 from model.vehicle_scenario import Solver
-from model.vehicle_statics import G_ACC, total_mass
+from model.vehicle_statics import G_ACC, Masses, total_mass
 
 ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT / "runs"))
@@ -48,7 +48,8 @@ def test_wheel_loads_carry_the_weight_and_every_item_is_recorded(smooth_run):
     sc, d = smooth_run
     m = d["t"][0] >= 0.06
     N = sum(d[f"wheelrail/{b}/normal_force"][0][m].mean() for b in BEARINGS)
-    assert N == pytest.approx(total_mass(sc.vehicle) * G_ACC, rel=5e-3)
+    rings = Masses().plus(sc.vehicle, BearingSet(sc.bearing, sc.bearings).ring_masses())   # 148 kg of bearing rings
+    assert N == pytest.approx(total_mass(sc.vehicle, rings) * G_ACC, rel=1e-3)     # measured -0.03 %
     for b in BEARINGS:
         assert d[f"axlebox/{b}/acc"][0].shape == (d["t"][0].size, 3) and d[f"axlebox/{b}/acc"][1] == "m/s^2"
         assert d[f"bearing/{b}/row2/Q_outer"][0].shape == (d["t"][0].size, 20)
@@ -181,7 +182,8 @@ def test_dynamic_bearing_starts_in_static_equilibrium_with_the_stribeck_harris_d
     """model.settle / BearingSet.settle_blocks: at t = 0 the dynamic ws2_R (healthy) carries its axle-box's static
     load (the primary spring's force plus the box's and the outer ring's weight, model.vehicle_statics) with the Stribeck/Harris roller
     loads (bearing_udf.loaddist) and every loaded roller in balance.  Unsettled, the top roller carried 38 kN on
-    its inner contact alone.  Measured: load 0.05 % off, Q_max 0.19 % off, roller residual 1.8e-5 of Q_max."""
+    its inner contact alone.  The box settles with the bearing against its primary springs, which tilt it a little:
+    measured load 1e-6 off, Q_max -0.08 / +0.47 % off (rows 1 / 2), roller residual 3e-6 of Q_max."""
     import exudyn as exu
 
     from bearing_udf import layout, loaddist
@@ -196,10 +198,10 @@ def test_dynamic_bearing_starts_in_static_equilibrium_with_the_stribeck_harris_d
     n = len(q) - 12
     F_b = h["statics"].primary[("ws2", -1)] + Masses().of(sc.vehicle, "axlebox_ws2_R") * G_ACC
     # the rollers hold up the outer ring against the box's load and the ring's own weight
-    assert f[n + 2] == pytest.approx(F_b + layout.ring_masses(sc.bearing)["outer_mass"] * G_ACC, rel=1e-3)
+    assert f[n + 2] == pytest.approx(F_b + layout.ring_masses(sc.bearing)["outer_mass"] * G_ACC, rel=1e-5)
     N = sc.bearing.geometry.N
     Q_theory = loaddist.solve(sc.bearing, f[n + 2], 0.0, np.tile(2 * np.pi * np.arange(N) / N, (2, 1)))[2]
-    assert loads[:, 0].max(axis=1) == pytest.approx(Q_theory.max(axis=1), rel=5e-3)
+    assert loads[:, 0].max(axis=1) == pytest.approx(Q_theory.max(axis=1), rel=1e-2)
     loaded = np.concatenate([loads[j, 0] > 0.05 * loads[:, 0].max() for j in range(2)])
     w_v = f[layout.load_coordinates(N)[:4 * N]].reshape(2, 2, N)          # rows x (w, v) x rollers
     assert np.abs(w_v.transpose(1, 0, 2).reshape(2, -1)[:, loaded]).max() < 1e-4 * loads[:, 0].max()
