@@ -83,19 +83,31 @@ class DTRBElement:
         ring[11] -= self.ref[11] - self.ref[5]
         return ring
 
-    def motion(self, q, qd) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Roller azimuths [rad] (2, N), cage speeds [rad/s] (2) and roller spin speeds [rad/s]
-        (2, N) (``layout``); kinematic (pure rolling) at the reduced level."""
+    def samples(self, q, qd) -> tuple[np.ndarray, np.ndarray]:
+        """Contact loads (n_t, 2, 4, N) and ring vectors (n_t, 12) of recorded coordinates ``q``,
+        ``qd`` (n_t, n), as :meth:`evaluate` and :meth:`ring_state` give them per sample."""
+        q, qd = np.ascontiguousarray(q, float), np.ascontiguousarray(qd, float)
+        Nr = int(self.params[layout.N])
+        loads, rings = np.zeros((len(q), 2, 4, Nr)), np.zeros((len(q), 12))
+        kernels.sample_loads(self.params, self.ref, q, qd, loads, rings)
+        return loads, rings
+
+    def motion(self, q, qd, rings) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Roller azimuths [rad] (n_t, 2, N), cage speeds [rad/s] (n_t, 2) and roller spin speeds
+        [rad/s] (n_t, 2, N) (``layout``) of recorded coordinates ``q``, ``qd`` (n_t, n) with their
+        ring vectors ``rings`` (n_t, 12, :meth:`samples`); kinematic (pure rolling) at the reduced
+        level."""
         p = self.params
-        Nr = int(p[layout.N])
+        Nr, n_t = int(p[layout.N]), len(q)
         if self.level == "reduced":
-            ring = self.ring_state(q, qd)
             kappa = layout.cage_ratio(p)
-            az = kappa * ring[11] + 2.0 * np.pi * np.arange(Nr) / Nr
-            om_c = kappa * ring[10]
-            return (np.tile(az, (2, 1)), np.full(2, om_c), np.full((2, Nr), -p[layout.R_M] / p[layout.RHO] * om_c))
-        rows = np.reshape(q[:2 * (4 * Nr + 1)], (2, 4 * Nr + 1)), np.reshape(qd[:2 * (4 * Nr + 1)], (2, 4 * Nr + 1))
-        return rows[0][:, 2 * Nr:3 * Nr], rows[1][:, 4 * Nr], rows[1][:, 3 * Nr:4 * Nr]
+            az = kappa * rings[:, 11, None] + 2.0 * np.pi * np.arange(Nr) / Nr
+            om_c = kappa * rings[:, 10]
+            return (np.repeat(az[:, None], 2, axis=1), np.repeat(om_c[:, None], 2, axis=1),
+                    np.repeat((-p[layout.R_M] / p[layout.RHO] * om_c)[:, None, None], 2, axis=1).repeat(Nr, axis=2))
+        rows = np.reshape(q[:, :2 * (4 * Nr + 1)], (n_t, 2, 4 * Nr + 1))
+        rows_d = np.reshape(qd[:, :2 * (4 * Nr + 1)], (n_t, 2, 4 * Nr + 1))
+        return rows[:, :, 2 * Nr:3 * Nr], rows_d[:, :, 4 * Nr], rows_d[:, :, 3 * Nr:4 * Nr]
 
 
 def _ring_body(mbs, marker, mass, inertia, omega, velocity, gravity, fit, name):

@@ -393,6 +393,18 @@ def _coupled(p, ref, q, qd, f, loads, reac):
 
 
 @numba.njit(cache=True)
+def sample_loads(p, ref, Q, QD, loads, rings):
+    """Contact loads ``loads`` (n_t, 2, 4, N) and ring vectors ``rings`` (n_t, 12) of recorded element
+    coordinates ``Q``, ``QD`` (n_t, n + 12), as :func:`coupled_forces` and :func:`_rings` give them
+    one sample at a time (the results of a run: one call instead of one per sample)."""
+    f = np.zeros(Q.shape[1])
+    reac = np.zeros((2, int(p[L.N]), 13))
+    for s in range(Q.shape[0]):
+        _coupled(p, ref, Q[s], QD[s], f, loads[s], reac)
+        _rings(ref, Q[s], QD[s], rings[s])
+
+
+@numba.njit(cache=True)
 def _rings(ref, q, qd, ring):
     """Ring vector ``ring`` of element coordinates ``q``, ``qd`` (as :func:`_coupled`; spin
     angle from the reference pose); returns what :func:`ring_state` returns."""

@@ -10,8 +10,8 @@ from bearing_udf.element import DTRBElement
 def bearing_datasets(el: DTRBElement, name: str, q: np.ndarray, qd: np.ndarray) -> dict[str, tuple[np.ndarray, str]]:
     """``bearing/<name>/row<j>/...``: contact loads, roller azimuths, cage and roller speeds,
     for element coordinates ``q``, ``qd`` of shape (n_t, n)."""
-    Q = np.array([el.evaluate(a, b)[1] for a, b in zip(q, qd)])
-    az, cage, roller = (np.array(x) for x in zip(*(el.motion(a, b) for a, b in zip(q, qd))))
+    Q, rings = el.samples(q, qd)
+    az, cage, roller = el.motion(q, qd, rings)
     d = {}
     for j in range(2):
         g = f"bearing/{name}/row{j + 1}"
@@ -24,7 +24,7 @@ def bearing_datasets(el: DTRBElement, name: str, q: np.ndarray, qd: np.ndarray) 
 
 def ring_states(el: DTRBElement, q: np.ndarray, qd: np.ndarray) -> np.ndarray:
     """Ring vectors (``bearing_udf.layout``) of the element coordinates ``q``, ``qd`` (n_t, n): (n_t, 12)."""
-    return np.array([el.ring_state(a, b) for a, b in zip(q, qd)]).reshape(len(q), 12)
+    return el.samples(q, qd)[1].reshape(len(q), 12)
 
 
 def journal_datasets(ring: np.ndarray, wheelset: str) -> dict[str, tuple[np.ndarray, str]]:

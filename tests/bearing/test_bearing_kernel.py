@@ -274,3 +274,27 @@ def test_ring_centred_off_its_node_is_the_rigid_body_transport_of_a_centred_ring
     assert np.allclose(r_s, r_c, rtol=1e-12, atol=1e-15)
     assert np.allclose(f_s[:9], f_c[:9], rtol=1e-9, atol=1e-6)
     assert np.allclose(f_s[9:], f_c[9:] + G.T @ np.cross(a, f_c[6:9]), rtol=1e-9, atol=1e-6)
+
+
+@pytest.mark.parametrize("level", ["dynamic", "reduced"])
+def test_recorded_samples_in_one_call_equal_the_per_sample_evaluation(level):
+    # element.DTRBElement.samples (kernels.sample_loads), which the results files are written from
+    from bearing_udf.element import DTRBElement
+
+    p = layout.pack(Bearing(fault=Fault(enabled=True)))
+    rng = np.random.default_rng(5)
+    ref = RING_REF.copy()
+    ref[15:18] = (0.0, 0.0, 0.965)
+    el = DTRBElement("b", p, ref, 0, (1, 2), 3, level)
+    rows = []
+    for _ in range(4):
+        q, qd, _ = _random_state(p, rng)
+        x = np.r_[0, 0, 0, 0, 0, 0, rng.normal(0, 5e-6, 3) + [0, 0, 2e-5], rng.normal(0, 1e-5, 2), rng.uniform(0, 6)]
+        v = np.r_[0, 0, 0, 0, 0, 0, rng.normal(0, 1e-3, 5), 39.7]
+        rows.append((np.r_[q, x], np.r_[qd, v]) if level == "dynamic" else (x, v))
+    Q, QD = (np.array(r) for r in zip(*rows))
+    loads, rings = el.samples(Q, QD)
+    for s in range(len(Q)):
+        assert np.array_equal(loads[s], el.evaluate(Q[s], QD[s])[1])
+        assert np.array_equal(rings[s], el.ring_state(Q[s], QD[s]))
+    assert loads[:, :, 0].max() > 1e3
