@@ -31,6 +31,7 @@ def settle(mbs, idx, iterations: int = 20, rtol: float = 1e-6) -> tuple[np.ndarr
     ss = exu.SimulationSettings()
     ss.solution.file.write = False
     ss.staticSolver.verboseMode = 0
+    ss.linearSolver.solverType = exu.LinearSolverType.EigenSparse     # never factorised; no dense warning
     solver.InitializeSolver(mbs, ss)
     sd, cur = mbs.systemData, exu.ConfigurationType.Current
     q = np.array(sd.GetODE2Coordinates(cur))
