@@ -66,6 +66,17 @@ def _axial_marker(mbs, marker: int, d: float) -> int:
     return mbs.AddMarker(MarkerBodyPosition(bodyNumber=m["bodyNumber"], localPosition=(HT[:3, 3] + d * HT[:3, 1]).tolist()))
 
 
+def car_masses(sc, connect=None, flex=None) -> vehicle_statics.Masses:
+    """The body masses that differ from the parameters, as the statics and :func:`build` use them: the flexible
+    bodies' meshes and the motors a flexible frame carries (``flex``, a FlexSet; made when None and a body is
+    flexible), plus what a bearing model's rings add to the axle-boxes and axles (``connect.ring_masses``)."""
+    if flex is None and flexible_bodies(sc.vehicle):
+        flex = FlexSet(sc)
+    masses = flex.masses() if flex is not None else vehicle_statics.Masses()
+    rings = getattr(connect, "ring_masses", None)
+    return masses.plus(sc.vehicle, rings()) if rings is not None else masses
+
+
 def spring_bearing(mbs, name, marker_outer, marker_inner, omega0):
     """Baseline bearing, spring variant: two stiff 3D springs between axle-box and journal at +-JOINT_ARM along the
     axle (points on the axle line: the spin enters neither), i.e. a revolute joint with elastic translations and
@@ -118,10 +129,7 @@ def build(mbs, sc: VehicleScenario, bearing="joint", table=None) -> dict:
     V0 = sc.speed.at(0.0)[0]
     tab = contact_table(sc.contact, r0) if table is None else table
     flex = FlexSet(sc) if flexible_bodies(v) else None
-    masses = flex.masses() if flex is not None else vehicle_statics.Masses()
-    rings = getattr(connect, "ring_masses", None)      # a bearing model's rings weigh on the axle-boxes and axles
-    if rings is not None:
-        masses = masses.plus(v, rings())
+    masses = car_masses(sc, connect, flex)
     st = vehicle_statics.solve(v, abs(float(tab.lookup(1, 0.0, 0.0)[1])), masses)
     irr = None
     if sc.irregularity.enabled:

@@ -14,6 +14,8 @@ from analysis.settings import OrderSettings
 from bearing_udf import kinematics
 from common import runio
 from model.bearing_summary import BearingCase, summary as bearing_summary
+from model.vehicle import car_masses
+from model.vehicle_bearings import BearingSet
 from model.vehicle_layout import BEARINGS
 from model.vehicle_statics import G_ACC, total_mass
 
@@ -114,7 +116,8 @@ def _report(d, sc, rec, folder: Path, run: str) -> dict:
          "faulty_bearing": None, "faulty_row": None, "faulty_wheelset": None}
     N = np.array([d[f"wheelrail/{b}/normal_force"][0][settled].mean() for b in BEARINGS])
     s["wheel_normal_force_mean_N"] = dict(zip(BEARINGS, N.tolist()))
-    s["wheel_normal_force_sum_over_weight"] = float(N.sum() / (total_mass(sc.vehicle) * G_ACC))
+    rings = BearingSet(sc.bearing, sc.bearings) if sc.bearings.model == "dtrb" else None
+    s["wheel_normal_force_sum_over_weight"] = float(N.sum() / (total_mass(sc.vehicle, car_masses(sc, rings)) * G_ACC))
     if f"bearing/{name}/row1/Q_outer" in d:
         loads = {b: carried_load(d, b, sc.bearing, settled) for b in BEARINGS if f"bearing/{b}/row1/Q_outer" in d}
         s["bearing_radial_load_mean_N"] = {b: v[0] for b, v in loads.items()}

@@ -15,7 +15,8 @@ from model.coupled import CoupledScenario
 from model.vehicle_bearings import Bearings, BearingSet
 from model.vehicle_layout import BEARINGS
 from model.vehicle_scenario import Solver
-from model.vehicle_statics import G_ACC, Masses, total_mass
+from model.vehicle import car_masses
+from model.vehicle_statics import G_ACC, total_mass
 
 ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT / "runs"))
@@ -48,8 +49,8 @@ def test_wheel_loads_carry_the_weight_and_every_item_is_recorded(smooth_run):
     sc, d = smooth_run
     m = d["t"][0] >= 0.06
     N = sum(d[f"wheelrail/{b}/normal_force"][0][m].mean() for b in BEARINGS)
-    rings = Masses().plus(sc.vehicle, BearingSet(sc.bearing, sc.bearings).ring_masses())   # 148 kg of bearing rings
-    assert N == pytest.approx(total_mass(sc.vehicle, rings) * G_ACC, rel=1e-3)     # measured -0.03 %
+    masses = car_masses(sc, BearingSet(sc.bearing, sc.bearings))        # with the 148 kg of bearing rings
+    assert N == pytest.approx(total_mass(sc.vehicle, masses) * G_ACC, rel=1e-3)     # measured -0.03 %
     for b in BEARINGS:
         assert d[f"axlebox/{b}/acc"][0].shape == (d["t"][0].size, 3) and d[f"axlebox/{b}/acc"][1] == "m/s^2"
         assert d[f"bearing/{b}/row2/Q_outer"][0].shape == (d["t"][0].size, 20)
