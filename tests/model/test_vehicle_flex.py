@@ -170,8 +170,8 @@ def test_flexible_axleboxes_keep_the_loads_and_change_the_vibration_above_2khz(f
     """Issue 6: the flexible bodies change the axle-box acceleration above their first flexible modes (the
     axle-box housing's, 2.65 kHz free-free; docs/flexbodies.md) and leave the quasi-static loads unchanged.  The
     monitored ws2_R has the dynamic bearing, whose varying contact stiffness excites its box: on the flexible
-    housing the 2-5 kHz band is amplified near its mode, measured 4.0x the rigid box's (12-24 ms, both started
-    settled; 0.66x at 0.5-1 kHz)."""
+    housing the 2-5 kHz band is amplified near its mode, measured 2.8x the rigid box's (12-24 ms, both started
+    settled; 0.56x at 0.5-1 kHz)."""
     flex, rigid = flexible_and_rigid_boxes
     late = flex.t >= 0.006
     N_f, N_r = flex.wheel_N[late].mean(axis=0), rigid.wheel_N[late].mean(axis=0)
