@@ -73,6 +73,14 @@ class DTRBElement:
         kernels.coupled_forces(self.params, self.ref, np.asarray(q, float), np.asarray(qd, float), f, loads, reac)
         return f, loads
 
+    def ring_displacement(self, q, qd) -> tuple[float, float, float]:
+        """Inner minus outer ring centre [m] of element coordinates ``q``, ``qd`` (cheap, for the
+        divergence check: the node displacements where both rings sit on their nodes, the ring
+        vector's where a centre is offset)."""
+        if np.any(self.ref[12:18]):
+            return tuple(self.ring_state(q, qd)[:3].tolist())
+        return q[-6] - q[-12], q[-5] - q[-11], q[-4] - q[-10]
+
     def ring_state(self, q, qd) -> np.ndarray:
         """Ring vector (``layout``) of element coordinates ``q``, ``qd``; spin angle from the
         reference pose."""

@@ -32,8 +32,7 @@ def divergence(q, qd, el) -> str:
     if not math.isfinite(q.sum() + qd.sum()):          # scalar tests: numpy calls cost microseconds each
         bad = int(np.flatnonzero(~(np.isfinite(q) & np.isfinite(qd)))[0])
         return f"non-finite coordinate {bad} of the bearing element"
-    # inner minus outer ring centre (a ring seated on a wheelset node sits half the journal span from it)
-    dx, dy, dz = el.ring_state(q, qd)[:3].tolist()
+    dx, dy, dz = el.ring_displacement(q, qd)          # a seated ring's centre may sit off its node
     if max(abs(dx), abs(dy), abs(dz)) > MAX_RING_DISPLACEMENT:
         return f"penetration far beyond the physical range: {describe(q, qd, el)}"
     return ""

@@ -95,8 +95,8 @@ def test_reduced_level_agrees_with_the_dynamic_level_on_the_loads(gold):
 
 
 def test_divergence_is_reported_with_time_and_state():
-    # an element whose rings are centred on their nodes: the ring vector's displacement is inner minus outer
-    el = type("E", (), {"ring_state": lambda self, q, qd: np.r_[q[-6:-3] - q[-12:-9], np.zeros(9)], "name": "b"})()
+    el = type("E", (), {"ring_state": lambda self, q, qd: np.r_[q[-6:-3] - q[-12:-9], np.zeros(9)],
+                        "ring_displacement": lambda self, q, qd: tuple(q[-6:-3] - q[-12:-9]), "name": "b"})()
     q, qd = np.zeros(174), np.zeros(174)
     assert rig.divergence(q, qd, el) == ""
     q[-6] = 3e-3                                   # inner ring 3 mm off the outer ring
