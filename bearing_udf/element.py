@@ -73,11 +73,14 @@ class DTRBElement:
         kernels.coupled_forces(self.params, self.ref, np.asarray(q, float), np.asarray(qd, float), f, loads, reac)
         return f, loads
 
+    def __post_init__(self):
+        self.centred = not np.any(self.ref[12:18])     # both ring centres on their nodes
+
     def ring_displacement(self, q, qd) -> tuple[float, float, float]:
         """Inner minus outer ring centre [m] of element coordinates ``q``, ``qd`` (cheap, for the
         divergence check: the node displacements where both rings sit on their nodes, the ring
         vector's where a centre is offset)."""
-        if np.any(self.ref[12:18]):
+        if not self.centred:
             return tuple(self.ring_state(q, qd)[:3].tolist())
         return q[-6] - q[-12], q[-5] - q[-11], q[-4] - q[-10]
 

@@ -29,9 +29,12 @@ def describe(q, qd, el) -> str:
 def divergence(q, qd, el) -> str:
     """Empty if the state is plausible, otherwise what diverged (cheap: called every
     ``CHECK_INTERVAL``)."""
-    if not math.isfinite(q.sum() + qd.sum()):          # scalar tests: numpy calls cost microseconds each
-        bad = int(np.flatnonzero(~(np.isfinite(q) & np.isfinite(qd)))[0])
-        return f"non-finite coordinate {bad} of the bearing element"
+    # one scalar for all coordinates (numpy's small reductions cost microseconds each: q.dot(q) is the cheapest)
+    if not math.isfinite(q.dot(q) + qd.dot(qd)):
+        bad = np.flatnonzero(~(np.isfinite(q) & np.isfinite(qd)))
+        if bad.size:
+            return f"non-finite coordinate {int(bad[0])} of the bearing element"
+        return f"coordinates beyond the floating-point range of their squares: {describe(q, qd, el)}"
     dx, dy, dz = el.ring_displacement(q, qd)          # a seated ring's centre may sit off its node
     if max(abs(dx), abs(dy), abs(dz)) > MAX_RING_DISPLACEMENT:
         return f"penetration far beyond the physical range: {describe(q, qd, el)}"

@@ -101,6 +101,8 @@ def test_divergence_is_reported_with_time_and_state():
     assert rig.divergence(q, qd, el) == ""
     q[-6] = 3e-3                                   # inner ring 3 mm off the outer ring
     assert "penetration" in rig.divergence(q, qd, el)
+    q[2] = 1e200                                   # finite, but its square is not
+    assert "beyond the floating-point range" in rig.divergence(q, qd, el)
     q[2] = np.nan
     assert "non-finite coordinate 2" in rig.divergence(q, qd, el)
     # a solver that cannot converge (one Newton iteration, no step reduction) stops the run with
