@@ -216,8 +216,9 @@ def test_whole_flexible_front_bogie_keeps_the_loads():
     late = flex.t >= 0.006
     N_f, N_r = flex.wheel_N[late].mean(axis=0), rigid.wheel_N[late].mean(axis=0)
     assert np.all(np.abs(N_f / N_r - 1) < 5e-3), N_f / N_r - 1
-    # measured on ws2_R, flexible / rigid: 1.83 (0-0.5 kHz), 0.13 (0.5-1), 1.9 (1-2), 1.21 (2-3.5), 0.59 (3.5-5);
-    # the ws1 boxes 3-26x in every band; wheel loads -0.01 / +0.19 / -0.11 / +0.16 %
+    # measured on ws2_R, flexible / rigid: 12 (0-0.5 kHz), 1.8 (0.5-1), 17 (1-2), 39 (2-3.5), 43 (3.5-5), the
+    # rigid twin starting settled (its box is quiet) and the flexible frame and wheelsets not quite (what is left of
+    # their start: 12 ms cannot separate it); the ws1 boxes 3-32x; wheel loads -0.01 / +0.18 / -0.10 / +0.14 %
     k = BEARINGS.index("ws2_R")
     ratios = [_band(flex, k, lo, hi) / _band(rigid, k, lo, hi) for lo, hi in
               ((500.0, 1000.0), (1000.0, 2000.0), (2000.0, 3500.0), (3500.0, 5000.0))]
