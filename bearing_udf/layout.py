@@ -175,11 +175,13 @@ def initial_state(p: np.ndarray, omega_i: float) -> tuple[np.ndarray, np.ndarray
     return q, qd
 
 
-def load_coordinates(N_rollers: int, level: str = "dynamic") -> np.ndarray:
-    """Indices, in an element's coordinates (internal ones, then the outer and the inner ring node's 6), of those
-    that carry the load in static equilibrium: every roller's ``w`` and ``v`` and each ring node's translations
-    and first two Rxyz angles (the tilts; the third is the spin about the axis, which nothing holds statically)."""
-    n = n_coords(N_rollers, level)
+#: a ring node's coordinates that carry the load in static equilibrium: its translations and first two Rxyz
+#: angles (the tilts; the third is the spin about the axis, which nothing holds statically)
+RING_LOAD_COORDINATES = np.arange(5)
+
+
+def load_coordinates(N_rollers: int) -> np.ndarray:
+    """Indices, in the internal coordinates of the dynamic level, of those that carry the load in static
+    equilibrium: every roller's ``w`` and ``v``, row 1 then row 2 (2 x 2 x N)."""
     stride = 4 * N_rollers + 1
-    rollers = [j * stride + np.arange(2 * N_rollers) for j in range(2)] if n else []
-    return np.concatenate([*rollers, n + np.arange(5), n + 6 + np.arange(5)])
+    return np.concatenate([j * stride + np.arange(2 * N_rollers) for j in range(2)])

@@ -116,8 +116,8 @@ class H5Appender:
         for key, (arr, unit) in datasets.items():
             arr = np.asarray(arr)
             if key not in self.f:
-                # gzip (every HDF5 reader has it) at level 1 after byte shuffling: a vehicle run's chunk in
-                # 0.19 s instead of 0.26 s at level 4 unshuffled, and 7 % smaller
+                # gzip (every HDF5 reader has it) at level 1 after byte shuffling: a vehicle run's 0.05 s of
+                # results appended in 0.24 s instead of 0.26 s at level 4 unshuffled, and 7 % smaller
                 d = self.f.create_dataset(key, data=arr, maxshape=(None, *arr.shape[1:]), chunks=True,
                                           compression="gzip", compression_opts=1, shuffle=True)
                 d.attrs["unit"] = unit

@@ -7,9 +7,11 @@ import numpy as np
 from bearing_udf.element import DTRBElement
 
 
-def bearing_datasets(el: DTRBElement, name: str, q: np.ndarray, qd: np.ndarray) -> dict[str, tuple[np.ndarray, str]]:
+def bearing_datasets(el: DTRBElement, name: str, q: np.ndarray, qd: np.ndarray,
+                     wheelset: str | None = None) -> dict[str, tuple[np.ndarray, str]]:
     """``bearing/<name>/row<j>/...``: contact loads, roller azimuths, cage and roller speeds,
-    for element coordinates ``q``, ``qd`` of shape (n_t, n)."""
+    for element coordinates ``q``, ``qd`` of shape (n_t, n); with ``wheelset``, that wheelset's
+    journal datasets from the same ring vectors too (:func:`journal_datasets`)."""
     Q, rings = el.samples(q, qd)
     az, cage, roller = el.motion(q, qd, rings)
     d = {}
@@ -19,6 +21,8 @@ def bearing_datasets(el: DTRBElement, name: str, q: np.ndarray, qd: np.ndarray) 
         d[f"{g}/azimuth"] = (az[:, j], "rad")
         d[f"{g}/cage_omega"] = (cage[:, j], "rad/s")
         d[f"{g}/roller_omega"] = (roller[:, j], "rad/s")
+    if wheelset is not None:
+        d.update(journal_datasets(rings, wheelset))
     return d
 
 

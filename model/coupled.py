@@ -17,7 +17,7 @@ from bearing_udf.params import Bearing
 from common.config import Validated, fail, param, section
 
 from . import segments
-from .bearing_results import bearing_datasets, journal_datasets, ring_states
+from .bearing_results import bearing_datasets
 from .recorder import Recorder
 from .settle import settle_nodes
 from .divergence import CHECK_INTERVAL, DivergenceError, divergence
@@ -217,7 +217,5 @@ def datasets(rec: CoupledRecord) -> dict[str, tuple[np.ndarray, str]]:
         d[f"wheelrail/{b}/lateral_force"] = (rec.wheel_Fy[:, k], "N")
         if b in rec.elements:
             q, qd = rec.q[:, rec.slices[b]], rec.qd[:, rec.slices[b]]
-            d.update(bearing_datasets(rec.elements[b], b, q, qd))
-            if b.endswith("_R"):
-                d.update(journal_datasets(ring_states(rec.elements[b], q, qd), b[:-2]))
+            d.update(bearing_datasets(rec.elements[b], b, q, qd, wheelset=b[:-2] if b.endswith("_R") else None))
     return d

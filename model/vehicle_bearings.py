@@ -85,22 +85,20 @@ class BearingSet:
 
     def settle_blocks(self, mbs) -> dict:
         """The coordinates of the dynamic-level bearings to start in static equilibrium
-        (:func:`model.settle.settle_nodes`), ``{node: indices}``: every roller's radial and axial position and both
-        rings' translations and tilts (``layout.load_coordinates``), and a rigid axle-box's pose, with the journal
-        and the bogie frame held where the vehicle placed them (the box near its :meth:`static_drop`).  Unsettled, the rings start at their markers with the fit
-        springs unloaded and the rollers at their nominal places between them: the axle-box then loses its bearing
-        load at the start and the rollers ring, which made the first 15 ms of a coupled run take Newton failures and
-        a Jacobian every step or two.  Reduced bearings need nothing: their rings are seated, their rollers
-        quasi-static."""
+        (:func:`model.settle.settle_nodes`), ``{node: indices}``: every roller's radial and axial position
+        (``layout.load_coordinates``), both rings' translations and tilts (``layout.RING_LOAD_COORDINATES``) and a
+        rigid axle-box's pose, with the journal and the bogie frame held where the vehicle placed them (the box
+        near its :meth:`static_drop`).  Unsettled, the rings start at their markers with the fit springs unloaded
+        and the rollers at their nominal places between them: the axle-box then loses its bearing load at the
+        start and the rollers ring, which made the first 15 ms of a coupled run take Newton failures and a Jacobian
+        every step or two.  Reduced bearings need nothing: their rings are seated, their rollers quasi-static."""
         blocks = {}
         for name, el in self.elements.items():
             if el.level != "dynamic":
                 continue
-            local = layout.load_coordinates(int(el.params[layout.N]), el.level)
-            n = layout.n_coords(int(el.params[layout.N]), el.level)
-            blocks[el.node] = local[local < n]
-            for k, ring in enumerate(el.ring_nodes):
-                blocks[ring] = local[(local >= n + 6 * k) & (local < n + 6 * k + 6)] - n - 6 * k
+            blocks[el.node] = layout.load_coordinates(int(el.params[layout.N]))
+            for ring in el.ring_nodes:
+                blocks[ring] = layout.RING_LOAD_COORDINATES
             if name in self.boxes:         # a rigid axle-box settles onto the bearing against its primary springs
                 blocks[self.boxes[name]] = np.arange(6)
         return blocks

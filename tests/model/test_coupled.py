@@ -204,5 +204,5 @@ def test_dynamic_bearing_starts_in_static_equilibrium_with_the_stribeck_harris_d
     Q_theory = loaddist.solve(sc.bearing, f[n + 2], 0.0, np.tile(2 * np.pi * np.arange(N) / N, (2, 1)))[2]
     assert loads[:, 0].max(axis=1) == pytest.approx(Q_theory.max(axis=1), rel=1e-2)
     loaded = np.concatenate([loads[j, 0] > 0.05 * loads[:, 0].max() for j in range(2)])
-    w_v = f[layout.load_coordinates(N)[:4 * N]].reshape(2, 2, N)          # rows x (w, v) x rollers
+    w_v = f[layout.load_coordinates(N)].reshape(2, 2, N)          # rows x (w, v) x rollers
     assert np.abs(w_v.transpose(1, 0, 2).reshape(2, -1)[:, loaded]).max() < 1e-4 * loads[:, 0].max()
