@@ -6,10 +6,10 @@ MarkerSuperElementRigid on an ObjectFFRFreducedOrder body work alike.
 Structure: the outer and the inner ring are rigid bodies of their own (NodeRigidBodyRxyz,
 local z = bearing axis; see ``kernels``), each tied to its marker by a stiff spring-damper that
 stands for the interference fit.  One ObjectGenericODE2 spans the rollers' and cages' node
-(NodeGenericODE2, ``layout``) and both ring nodes; its force user function is the compiled
-``kernels.coupled_forces``, so the whole stiff roller-ring coupling lies inside one object whose
-Jacobian comes from the compiled coloured differences (``kernels.coupled_jacobian``), and no
-state has to be fetched from markers inside the user functions.
+(NodeGenericODE2, ``layout``) and both ring nodes; its forces are the compiled
+``kernels.coupled_forces`` (computed before each Newton residual, :func:`_generic_object`), so the
+whole stiff roller-ring coupling lies inside one object whose Jacobian comes from the compiled
+coloured differences (``kernels.coupled_jacobian``), and no state has to be fetched from markers.
 
 Levels: ``"dynamic"`` (every roller and cage with its own coordinates) or ``"reduced"``
 (``kernels.reduced_bearing_forces``: quasi-static massless rollers at the kinematic cage angle;
@@ -35,11 +35,13 @@ from exudyn.itemInterface import (
 )
 from exudyn.rigidBodyUtilities import RotationMatrix2RotXYZ
 
+from common.exustate import ode2_views
+
 from . import kernels, layout
 from .params import Bearing
 
 _OVT = exu.OutputVariableType
-_REF, _CUR = exu.ConfigurationType.Reference, exu.ConfigurationType.Current
+_REF = exu.ConfigurationType.Reference
 
 #: columns: ring-node axes (x, y, z) in the marker frame; node z = marker y = bearing axis
 NODE_IN_MARKER = np.array([[1.0, 0.0, 0.0], [0.0, 0.0, 1.0], [0.0, -1.0, 0.0]])
@@ -196,9 +198,11 @@ def _add_ring_mass(mbs, body, mass, inertia, offset):
 
 
 LEVELS = ("dynamic", "reduced")
-#: up to this many coordinates an element's user functions convert their list arguments, above
-#: they read the system state (:func:`_generic_object`)
+#: up to this many coordinates an element's forces come from a force user function with list
+#: arguments, above from the system's residual hook (:func:`_generic_object`)
 LIST_MAX_COORDINATES = 24
+#: key in ``mbs.sys`` of the force updates that the residual hook runs (:func:`_residual_hook`)
+RESIDUAL_FORCES = "dtrb_residual_forces"
 
 
 def add_bearing(mbs, bearing: Bearing, marker_outer: int, marker_inner: int, omega_i0: float,
@@ -261,34 +265,34 @@ def _generic_object(mbs, nodes, mass_diag, force, jacobian, name):
     sparse mass and Jacobian.  ``force(q, q_t, f)`` fills the generalized forces ``f``,
     ``jacobian(q, q_t, f_ode2, f_ode2_t, J)`` the dense J.
 
-    Both user functions take the object's coordinates from the system's current state, not from
-    their arguments: Exudyn passes those as Python lists, and converting two lists of the dynamic
-    level's 186 values costs more than the compiled kernel itself (they hold the same numbers:
-    tests/bearing/test_bearing_rig.py); up to ``LIST_MAX_COORDINATES`` the lists are the cheaper
-    (a reduced bearing's 12: a Verlet step of the reduced rig 21 -> 17 us).  The forces go back as
-    a list for the same reason (Exudyn reads a numpy array element by element)."""
+    Up to ``LIST_MAX_COORDINATES`` coordinates (a reduced bearing's 12) the forces come from a
+    force user function, which Exudyn calls with the coordinates as Python lists.  Above (the
+    dynamic level's 174) building and converting those lists cost more than the compiled kernel
+    itself, so the forces are computed instead by the system's PreNewtonResidual user function
+    (:func:`_residual_hook`), before every Newton residual, from live views of the system's state
+    (``copy=False``: no copy, no call), and handed over as the object's ``forceVector`` (one call
+    with a numpy array).  Exudyn evaluates its residual only after that function, so the forces
+    are those of the current state, as a force user function's would be (the same trajectory to the
+    last bit: tests/bearing/test_bearing_rig.py); that holds for implicit solvers, which
+    ``model.segments.solve`` checks, and for the initial accelerations once the hook has run
+    before the solver starts (``model.segments.solve``, ``model.settle``).  The Jacobian user
+    function, called rarely, reads the state through the same views."""
     n_int = len(mass_diag)
     sizes = [n_int] * (1 if n_int else 0) + [6] * (len(nodes) - (1 if n_int else 0))
     m = sum(sizes)
     J, f, T = np.zeros((m, m)), np.zeros(m), np.zeros((m * m, 3))
-    sd = mbs.systemData
-    index: list[np.ndarray] = []       # the object's ODE2 indices, known once the system is assembled
+    views: list[np.ndarray] = []       # the object's ODE2 indices and live views of the system's state
 
-    def state(q, q_t):
-        if m <= LIST_MAX_COORDINATES:
-            return np.asarray(q), np.asarray(q_t)
-        if not index:
-            index.append(np.concatenate([np.arange(mbs.GetNodeODE2Index(nd), mbs.GetNodeODE2Index(nd) + c)
+    def state():
+        if not views:                  # both known once the system is assembled
+            views.append(np.concatenate([np.arange(mbs.GetNodeODE2Index(nd), mbs.GetNodeODE2Index(nd) + c)
                                          for nd, c in zip(nodes, sizes)]))
-        i = index[0]
-        return sd.GetODE2Coordinates(_CUR)[i], sd.GetODE2Coordinates_t(_CUR)[i]
-
-    def force_list(mbs_, t, item, q, q_t):
-        force(*state(q, q_t), f)          # the kernels fill every entry of f
-        return f.tolist()
+            views.extend(ode2_views(mbs)[:2])
+        i, x, xd = views
+        return x[i], xd[i]
 
     def sparse_jacobian(mbs_, t, item, q, q_t, f_ode2, f_ode2_t):
-        jacobian(*state(q, q_t), f_ode2, f_ode2_t, J)
+        jacobian(*(state() if m > LIST_MAX_COORDINATES else (np.asarray(q), np.asarray(q_t))), f_ode2, f_ode2_t, J)
         k = kernels.triplets(J, T)         # sparse triplets (no zeros): the block is mostly empty
         mc = exu.MatrixContainer()
         mc.SetWithSparseMatrix(T[:k], numberOfRows=m, numberOfColumns=m, useDenseMatrix=False)
@@ -298,8 +302,40 @@ def _generic_object(mbs, nodes, mass_diag, force, jacobian, name):
     idx = np.arange(n_int)
     mass.SetWithSparseMatrix(np.column_stack([idx, idx, mass_diag]), numberOfRows=m, numberOfColumns=m,
                              useDenseMatrix=False)
-    return mbs.AddObject(ObjectGenericODE2(nodeNumbers=list(nodes), massMatrix=mass, forceUserFunction=force_list,
-                                           jacobianUserFunction=sparse_jacobian, name=name))
+    if m <= LIST_MAX_COORDINATES:
+        def force_list(mbs_, t, item, q, q_t):
+            force(np.asarray(q), np.asarray(q_t), f)      # the kernels fill every entry of f
+            return f.tolist()            # Exudyn reads a numpy array element by element
+
+        return mbs.AddObject(ObjectGenericODE2(nodeNumbers=list(nodes), massMatrix=mass, forceUserFunction=force_list,
+                                               jacobianUserFunction=sparse_jacobian, name=name))
+    obj = mbs.AddObject(ObjectGenericODE2(nodeNumbers=list(nodes), massMatrix=mass, forceVector=[0.0] * m,
+                                          jacobianUserFunction=sparse_jacobian, name=name))
+
+    def update():
+        force(*state(), f)
+        mbs.SetObjectParameter(obj, "forceVector", f)
+
+    _residual_hook(mbs).append(update)
+    return obj
+
+
+def _residual_hook(mbs) -> list:
+    """The force updates (callables without arguments) that ``mbs``'s PreNewtonResidual user
+    function runs, in order; installs that function with the first."""
+    updates = mbs.sys.get(RESIDUAL_FORCES)
+    if updates is None:
+        if mbs.GetPreNewtonResidualUserFunction() != 0:
+            raise RuntimeError("the system already has a PreNewtonResidual user function; the bearing elements "
+                               "need it for their forces")
+        updates = mbs.sys[RESIDUAL_FORCES] = []
+
+        def hook(mbs_, t, newton_it, discontinuous_it):
+            for update in updates:
+                update()
+
+        mbs.SetPreNewtonResidualUserFunction(hook)
+    return updates
 
 
 class ReducedGroup:

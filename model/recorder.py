@@ -14,10 +14,9 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 
-import exudyn as exu
 import numpy as np
 
-_CUR = exu.ConfigurationType.Current
+from common.exustate import ode2_views
 
 
 class Recorder:
@@ -30,7 +29,7 @@ class Recorder:
 
     def __init__(self, mbs, dt_out: float, step: float, q_idx, a_idx=(), check: Callable | None = None,
                  check_every: int = 1, extras: dict | None = None, name: str = "run"):
-        self.mbs, self.sd, self.dt_out, self.step = mbs, mbs.systemData, dt_out, step
+        self.mbs, self.dt_out, self.step = mbs, dt_out, step
         self.q_idx, self.a_idx = np.asarray(q_idx, int), np.asarray(a_idx, int)
         self.check, self.check_every, self.extras, self.name = check, max(1, check_every), extras or {}, name
         self.out = {k: [] for k in ("t", "q", "qd", "acc", *self.extras)}   # outputs not yet taken
@@ -40,6 +39,7 @@ class Recorder:
         self.checked = 0              # steps made at the last divergence check
         self.t_prev = -math.inf       # time of the previous call
         self.problem = ""
+        self.views = None             # live views of the system's ODE2 state (common.exustate), from the first step
 
     def pre_step(self, mbs, t) -> bool:
         """Pre-step user function body; returns False (stop) when the state diverged.  ``t``: its
@@ -54,9 +54,10 @@ class Recorder:
         check = self.check is not None and self.steps - self.checked >= self.check_every * (1 if read else 2)
         if not (read or check):
             return True                       # nothing to keep from this state
-        sd, i = self.sd, self.q_idx
-        now = {"t": t_now, "q": sd.GetODE2Coordinates(_CUR)[i], "qd": sd.GetODE2Coordinates_t(_CUR)[i],
-               "acc": sd.GetODE2Coordinates_tt(_CUR)[self.a_idx]}
+        if self.views is None:
+            self.views = ode2_views(mbs)
+        x, xd, xdd = self.views
+        now = {"t": t_now, "q": x[self.q_idx], "qd": xd[self.q_idx], "acc": xdd[self.a_idx]}
         if check:
             self.checked = self.steps
             problem = self.check(now["q"], now["qd"])

@@ -11,6 +11,8 @@ from __future__ import annotations
 import exudyn as exu
 import numpy as np
 
+from .segments import pre_residual
+
 #: forward-difference step of the settling Jacobian [m or rad per coordinate]
 STEP = 1e-8
 
@@ -35,9 +37,12 @@ def settle(mbs, idx, iterations: int = 20, rtol: float = 1e-6) -> tuple[np.ndarr
     solver.InitializeSolver(mbs, ss)
     sd, cur = mbs.systemData, exu.ConfigurationType.Current
     q = np.array(sd.GetODE2Coordinates(cur))
+    hook = pre_residual(mbs)
 
     def residual(x):
         sd.SetODE2Coordinates(x.tolist(), cur)
+        if hook is not None:               # forces that the system computes before a Newton residual
+            hook(mbs, 0.0, 0, 0)
         solver.ComputeODE2RHS(mbs)
         return np.asarray(solver.GetSystemResidual())[idx].copy()
 

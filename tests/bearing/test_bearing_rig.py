@@ -202,40 +202,52 @@ def test_fault_option_selects_the_faulty_element(tmp_path):
     assert r.returncode == 2 and "invalid choice: 'cage'" in r.stderr
 
 
-@pytest.mark.parametrize("level", list(LEVEL_STEP))
-def test_element_forces_from_the_system_state_equal_those_of_the_coordinates_exudyn_passes(level, monkeypatch):
-    # element._generic_object reads its coordinates from the system's current state instead of
-    # the (slow) list arguments of its user functions (above LIST_MAX_COORDINATES: the dynamic
-    # level): both must hold the same numbers in every call of the level's integrator, Newton
-    # iterations and load ramp included
+def _rig_trajectory(list_max: int, monkeypatch, steps: int = 100) -> np.ndarray:
+    """ODE2 coordinates and velocities of the faulty dynamic rig after ``steps`` steps from a
+    load of 0.004 s into the ramp, its element built with ``element.LIST_MAX_COORDINATES = list_max``."""
     import exudyn as exu
 
     from bearing_udf import element
-    from model.rig_params import INTEGRATORS, LEVEL_INTEGRATOR
+    from model import segments
 
-    worst, handles = [], {}
-
-    def spy(**kw):
-        uf = kw["forceUserFunction"]
-
-        def checked(mbs_, t, item, q, q_t):
-            f = uf(mbs_, t, item, q, q_t)
-            exact = handles["bearing"].evaluate(np.asarray(q), np.asarray(q_t))[0]
-            worst.append(float(np.max(np.abs(np.asarray(f) - exact))))
-            return f
-
-        return generic(**{**kw, "forceUserFunction": checked})
-
-    generic = element.ObjectGenericODE2
-    monkeypatch.setattr(element, "ObjectGenericODE2", spy)
-    SC = exu.SystemContainer()
-    mbs = SC.AddSystem()
-    handles.update(rig.build(mbs, golden.scenario(level, True, LEVEL_STEP[level])))
+    monkeypatch.setattr(element, "LIST_MAX_COORDINATES", list_max)
+    mbs = exu.SystemContainer().AddSystem()
+    h = rig.build(mbs, golden.scenario("dynamic", True, LEVEL_STEP["dynamic"]))
     mbs.Assemble()
-    handles["update_loads"](0.004)
+    h["update_loads"](0.004)
+    hook = segments.pre_residual(mbs)
+    if hook is not None:
+        hook(mbs, 0.0, 0, 0)             # as segments.solve does: forces of the start state
     ss = exu.SimulationSettings()
-    ss.timeIntegration.numberOfSteps, ss.timeIntegration.endTime = 100, 100 * LEVEL_STEP[level]
+    ss.timeIntegration.numberOfSteps, ss.timeIntegration.endTime = steps, steps * LEVEL_STEP["dynamic"]
     ss.timeIntegration.newton.useModifiedNewton = True
+    ss.timeIntegration.newton.absoluteTolerance = 3.0
     ss.timeIntegration.verboseMode, ss.solution.file.write = 0, False
-    assert mbs.SolveDynamic(ss, solverType=getattr(exu.DynamicSolverType, INTEGRATORS[LEVEL_INTEGRATOR[level]]))
-    assert len(worst) >= 100 and max(worst) == 0.0
+    assert mbs.SolveDynamic(ss, solverType=exu.DynamicSolverType.GeneralizedAlpha)
+    sd = mbs.systemData
+    return np.concatenate([sd.GetODE2Coordinates(), sd.GetODE2Coordinates_t()])
+
+
+def test_residual_hook_forces_give_the_trajectory_of_a_force_user_function(monkeypatch):
+    # element._generic_object computes a large object's forces (the dynamic level's 174
+    # coordinates) in the system's PreNewtonResidual user function and hands them over as its
+    # forceVector, instead of a force user function with list arguments: the integrator must see
+    # the same forces in every residual (Newton iterations, step reductions, initial
+    # accelerations and the load ramp included), so the trajectories agree to the last bit
+    hooked = _rig_trajectory(24, monkeypatch)
+    listed = _rig_trajectory(10**6, monkeypatch)
+    assert np.array_equal(hooked, listed)
+
+
+def test_a_system_with_residual_hook_forces_refuses_an_explicit_integrator():
+    import exudyn as exu
+
+    from model import segments
+    from model.recorder import Recorder
+
+    mbs = exu.SystemContainer().AddSystem()
+    rig.build(mbs, golden.scenario("dynamic", True, LEVEL_STEP["dynamic"]))
+    mbs.Assemble()
+    with pytest.raises(ValueError, match="solver_type = .*RK44.*implicit"):
+        segments.solve(mbs, exu.SimulationSettings(), 1e-5, 1e-4, None, Recorder(mbs, 1e-4, 1e-5, []),
+                       solver_type=exu.DynamicSolverType.RK44)
