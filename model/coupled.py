@@ -137,7 +137,7 @@ def simulate(sc: CoupledScenario, end_time: float | None = None, checkpoint: seg
     extras = {"A": lambda m: np.concatenate([m.GetNodeOutput(b, _OVT.RotationMatrix, configuration=_CUR)
                                              for b in boxes]),
               "wheel": lambda m: wr.evaluate().reshape(-1, wr.res.shape[-1])[:, [9, 1]]}
-    rec = Recorder(mbs, 1.0 / sc.output.sample_rate, sc.solver.step, np.concatenate(idx) if idx else [], a_idx,
+    rec = Recorder(mbs, 1.0 / sc.output.sample_rate, np.concatenate(idx) if idx else [], a_idx,
                    check=check if els else None, check_every=int(round(CHECK_INTERVAL / sc.solver.step)),
                    extras=extras, name="vehicle")
 

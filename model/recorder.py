@@ -4,19 +4,23 @@ The solver's steps are uneven where it reduces the step, measured data are not: 
 interpolates the chosen coordinates linearly between the states before and after each step onto
 ``k * dt_out``.  It reads the system vectors only where an output or a divergence check needs
 them: at the state that reaches an output time (taken as it is when it lies on it, as with a
-step that divides the output interval), at the state before it when the coming step could pass
-over the output time without landing on it, and for a check, which rides on those reads once
+step that divides the output interval), at the state before it when the coming step passes over
+the output time without landing on it, and for a check, which rides on those reads once
 ``check_every`` steps have passed and forces a read after twice that.  Used from a pre-step user
-function (its time argument is the step's end time; the state is the step's start).
+function, whose time argument is the coming step's end time while the state is still that of its
+start: each state is recorded with its own time (Exudyn's ``StartOfStep`` time there), and the
+state a solve ends with, which no pre-step call sees, by :meth:`Recorder.finish` after the solve.
 """
 from __future__ import annotations
 
-import math
 from collections.abc import Callable
 
+import exudyn as exu
 import numpy as np
 
 from common.exustate import ode2_views
+
+_CUR, _SOS = exu.ConfigurationType.Current, exu.ConfigurationType.StartOfStep
 
 
 class Recorder:
@@ -27,9 +31,9 @@ class Recorder:
     (on the state nearest after the output time, not interpolated).
     """
 
-    def __init__(self, mbs, dt_out: float, step: float, q_idx, a_idx=(), check: Callable | None = None,
+    def __init__(self, mbs, dt_out: float, q_idx, a_idx=(), check: Callable | None = None,
                  check_every: int = 1, extras: dict | None = None, name: str = "run"):
-        self.mbs, self.dt_out, self.step = mbs, dt_out, step
+        self.mbs, self.dt_out = mbs, dt_out
         self.q_idx, self.a_idx = np.asarray(q_idx, int), np.asarray(a_idx, int)
         self.check, self.check_every, self.extras, self.name = check, max(1, check_every), extras or {}, name
         self.out = {k: [] for k in ("t", "q", "qd", "acc", *self.extras)}   # outputs not yet taken
@@ -37,21 +41,26 @@ class Recorder:
         self.last: dict = {}
         self.steps = 0
         self.checked = 0              # steps made at the last divergence check
-        self.t_prev = -math.inf       # time of the previous call
         self.problem = ""
         self.views = None             # live views of the system's ODE2 state (common.exustate), from the first step
 
     def pre_step(self, mbs, t) -> bool:
         """Pre-step user function body; returns False (stop) when the state diverged.  ``t``: its
-        time argument, the time the state is recorded at (what GetTime returns there too)."""
-        t_now = t
-        h_next = max(self.step, t_now - self.t_prev)      # the coming step is at most this long
-        self.t_prev = t_now
+        time argument, the end time of the coming step."""
         self.steps += 1
+        return self._read(mbs, mbs.systemData.GetTime(_SOS), t, self.check is not None)
+
+    def finish(self, mbs) -> None:
+        """Record the state a solve ended with (call after ``SolveDynamic``)."""
+        t = mbs.systemData.GetTime(_CUR)
+        self._read(mbs, t, t, False)
+
+    def _read(self, mbs, t_now: float, t_end: float, may_check: bool) -> bool:
+        """Record the current state, of time ``t_now`` [s], before a step to ``t_end``."""
         t_k, tol = self.count * self.dt_out, 1e-9 * self.dt_out
         output = t_k <= t_now + tol
-        read = output or t_k < t_now + h_next - tol       # or the coming step may pass over t_k
-        check = self.check is not None and self.steps - self.checked >= self.check_every * (1 if read else 2)
+        read = output or t_k < t_end - tol                # or the coming step passes over t_k
+        check = may_check and self.steps - self.checked >= self.check_every * (1 if read else 2)
         if not (read or check):
             return True                       # nothing to keep from this state
         if self.views is None:
@@ -86,7 +95,6 @@ class Recorder:
         """Everything needed to continue recording (for a checkpoint), as plain arrays."""
         st = {f"out_{k}": np.asarray(v, float) for k, v in self.out.items()}
         st["steps"], st["count"], st["checked"] = np.int64(self.steps), np.int64(self.count), np.int64(self.checked)
-        st["t_prev"] = np.float64(self.t_prev)
         st.update({f"last_{k}": np.asarray(v, float) for k, v in self.last.items()})
         return st
 
@@ -97,7 +105,6 @@ class Recorder:
         self.steps = int(st["steps"])
         self.count = int(st["count"]) if "count" in st else len(self.out["t"])
         self.checked = int(st["checked"]) if "checked" in st else self.steps
-        self.t_prev = float(st["t_prev"]) if "t_prev" in st else -math.inf
         self.last = {k: (float(st[f"last_{k}"]) if k == "t" else st[f"last_{k}"]) for k in ("t", "q", "qd", "acc")
                      if f"last_{k}" in st}
 

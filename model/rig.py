@@ -127,7 +127,7 @@ def simulate(sc: RigScenario, end_time: float | None = None, verbose: int | None
     mbs.Assemble()
     box = mbs.GetNodeODE2Index(h["box_node"])
     rotation = {"A": lambda m: m.GetMarkerOutput(h["box_marker"], _OVT.RotationMatrix, configuration=_CUR)}
-    rec = Recorder(mbs, s.record_every * s.step, s.step, el.coordinate_indices(mbs), range(box, box + 3),
+    rec = Recorder(mbs, s.record_every * s.step, el.coordinate_indices(mbs), range(box, box + 3),
                    check=lambda q, qd: divergence(q, qd, el), extras=rotation, name=f"bearing {el.name}",
                    check_every=int(round(CHECK_INTERVAL / s.step)))
 

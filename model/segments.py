@@ -129,6 +129,7 @@ def solve(mbs, ss, step: float, end_time: float, cp: Checkpointing | None, recor
             exu.config.suppressWarnings = False
         if not ok or recorder.problem:        # a pre-step check stopped the solver
             return False
+        recorder.finish(mbs)                  # the end state, which no pre-step call sees
         t = t_end
         ss.solution.file.append = True        # a solution file continues over the segments,
         ss.solution.file.writeInitialValues = False     # without repeating their first frame

@@ -21,7 +21,7 @@ from .vehicle_flex import flexible_bodies
 from .vehicle_layout import WHEELSETS
 from .vehicle_scenario import VehicleScenario
 
-_CUR = exu.ConfigurationType.Current
+_CUR, _SOS = exu.ConfigurationType.Current, exu.ConfigurationType.StartOfStep
 RTOL, ATOL = 1e-6, 1.0
 CONTRACTIVITY = 0.2  # measured: 0.1 recomputes the Jacobian at nearly every step under traction (5x slower)
 _OVT = exu.OutputVariableType
@@ -84,7 +84,7 @@ def simulate(sc: VehicleScenario, bearing="joint", end_time: float | None = None
     count = [0, 0]
 
     def pre_step(mbs_, _t):
-        t = mbs_.systemData.GetTime(_CUR)          # the state's time (the argument is the step's end time)
+        t = mbs_.systemData.GetTime(_SOS)          # the state's time (the argument is the step's end time)
         torque = ctrl.update(mbs_, t) if ctrl is not None else 0.0
         if count[0] % record_every == 0:
             # body z is the axle: the third Rxyz angle is the wheel's rotation (tacho) and its rate the spin

@@ -249,5 +249,5 @@ def test_a_system_with_residual_hook_forces_refuses_an_explicit_integrator():
     rig.build(mbs, golden.scenario("dynamic", True, LEVEL_STEP["dynamic"]))
     mbs.Assemble()
     with pytest.raises(ValueError, match="solver_type = .*RK44.*implicit"):
-        segments.solve(mbs, exu.SimulationSettings(), 1e-5, 1e-4, None, Recorder(mbs, 1e-4, 1e-5, []),
+        segments.solve(mbs, exu.SimulationSettings(), 1e-5, 1e-4, None, Recorder(mbs, 1e-4, []),
                        solver_type=exu.DynamicSolverType.RK44)
