@@ -29,13 +29,12 @@ from exudyn.itemInterface import (
     NodeGenericODE2,
     NodeRigidBodyRxyz,
     ObjectConnectorRigidBodySpringDamper,
-    ObjectGenericODE2,
     ObjectJointGeneric,
     ObjectRigidBody,
 )
 from exudyn.rigidBodyUtilities import RotationMatrix2RotXYZ
 
-from common.exustate import ode2_views
+from common.exuforces import add_force_object
 
 from . import kernels, layout
 from .params import Bearing
@@ -198,11 +197,6 @@ def _add_ring_mass(mbs, body, mass, inertia, offset):
 
 
 LEVELS = ("dynamic", "reduced")
-#: up to this many coordinates an element's forces come from a force user function with list
-#: arguments, above from the system's residual hook (:func:`_generic_object`)
-LIST_MAX_COORDINATES = 24
-#: key in ``mbs.sys`` of the force updates that the residual hook runs (:func:`_residual_hook`)
-RESIDUAL_FORCES = "dtrb_residual_forces"
 
 
 def add_bearing(mbs, bearing: Bearing, marker_outer: int, marker_inner: int, omega_i0: float,
@@ -260,39 +254,19 @@ def add_bearing(mbs, bearing: Bearing, marker_outer: int, marker_inner: int, ome
 
 
 def _generic_object(mbs, nodes, mass_diag, force, jacobian, name):
-    """ObjectGenericODE2 on ``nodes``: internal coordinates first (constant diagonal mass
-    ``mass_diag``), then ring nodes (6 coordinates each; their mass lies in their rigid bodies);
-    sparse mass and Jacobian.  ``force(q, q_t, f)`` fills the generalized forces ``f``,
-    ``jacobian(q, q_t, f_ode2, f_ode2_t, J)`` the dense J.
-
-    Up to ``LIST_MAX_COORDINATES`` coordinates (a reduced bearing's 12) the forces come from a
-    force user function, which Exudyn calls with the coordinates as Python lists.  Above (the
-    dynamic level's 174) building and converting those lists cost more than the compiled kernel
-    itself, so the forces are computed instead by the system's PreNewtonResidual user function
-    (:func:`_residual_hook`), before every Newton residual, from live views of the system's state
-    (``copy=False``: no copy, no call), and handed over as the object's ``forceVector`` (one call
-    with a numpy array).  Exudyn evaluates its residual only after that function, so the forces
-    are those of the current state, as a force user function's would be (the same trajectory to the
-    last bit: tests/bearing/test_bearing_rig.py); that holds for implicit solvers, which
-    ``model.segments.solve`` checks, and for the initial accelerations once the hook has run
-    before the solver starts (``model.segments.solve``, ``model.settle``).  The Jacobian user
-    function, called rarely, reads the state through the same views."""
+    """ObjectGenericODE2 on ``nodes`` (``common.exuforces.add_force_object``): internal coordinates
+    first (constant diagonal mass ``mass_diag``), then ring nodes (6 coordinates each; their mass
+    lies in their rigid bodies); sparse mass and Jacobian.  ``force(q, q_t, f)`` fills the
+    generalized forces ``f``, ``jacobian(q, q_t, f_ode2, f_ode2_t, J)`` the dense J.  The dynamic
+    level's 174 coordinates take their forces from the system's PreNewtonResidual user function,
+    a reduced bearing's 12 from a force user function (docs/bearing.md, "Exudyn element")."""
     n_int = len(mass_diag)
     sizes = [n_int] * (1 if n_int else 0) + [6] * (len(nodes) - (1 if n_int else 0))
     m = sum(sizes)
-    J, f, T = np.zeros((m, m)), np.zeros(m), np.zeros((m * m, 3))
-    views: list[np.ndarray] = []       # the object's ODE2 indices and live views of the system's state
+    J, T = np.zeros((m, m)), np.zeros((m * m, 3))
 
-    def state():
-        if not views:                  # both known once the system is assembled
-            views.append(np.concatenate([np.arange(mbs.GetNodeODE2Index(nd), mbs.GetNodeODE2Index(nd) + c)
-                                         for nd, c in zip(nodes, sizes)]))
-            views.extend(ode2_views(mbs)[:2])
-        i, x, xd = views
-        return x[i], xd[i]
-
-    def sparse_jacobian(mbs_, t, item, q, q_t, f_ode2, f_ode2_t):
-        jacobian(*(state() if m > LIST_MAX_COORDINATES else (np.asarray(q), np.asarray(q_t))), f_ode2, f_ode2_t, J)
+    def sparse_jacobian(q, q_t, f_ode2, f_ode2_t):
+        jacobian(q, q_t, f_ode2, f_ode2_t, J)
         k = kernels.triplets(J, T)         # sparse triplets (no zeros): the block is mostly empty
         mc = exu.MatrixContainer()
         mc.SetWithSparseMatrix(T[:k], numberOfRows=m, numberOfColumns=m, useDenseMatrix=False)
@@ -302,40 +276,7 @@ def _generic_object(mbs, nodes, mass_diag, force, jacobian, name):
     idx = np.arange(n_int)
     mass.SetWithSparseMatrix(np.column_stack([idx, idx, mass_diag]), numberOfRows=m, numberOfColumns=m,
                              useDenseMatrix=False)
-    if m <= LIST_MAX_COORDINATES:
-        def force_list(mbs_, t, item, q, q_t):
-            force(np.asarray(q), np.asarray(q_t), f)      # the kernels fill every entry of f
-            return f.tolist()            # Exudyn reads a numpy array element by element
-
-        return mbs.AddObject(ObjectGenericODE2(nodeNumbers=list(nodes), massMatrix=mass, forceUserFunction=force_list,
-                                               jacobianUserFunction=sparse_jacobian, name=name))
-    obj = mbs.AddObject(ObjectGenericODE2(nodeNumbers=list(nodes), massMatrix=mass, forceVector=[0.0] * m,
-                                          jacobianUserFunction=sparse_jacobian, name=name))
-
-    def update():
-        force(*state(), f)
-        mbs.SetObjectParameter(obj, "forceVector", f)
-
-    _residual_hook(mbs).append(update)
-    return obj
-
-
-def _residual_hook(mbs) -> list:
-    """The force updates (callables without arguments) that ``mbs``'s PreNewtonResidual user
-    function runs, in order; installs that function with the first."""
-    updates = mbs.sys.get(RESIDUAL_FORCES)
-    if updates is None:
-        if mbs.GetPreNewtonResidualUserFunction() != 0:
-            raise RuntimeError("the system already has a PreNewtonResidual user function; the bearing elements "
-                               "need it for their forces")
-        updates = mbs.sys[RESIDUAL_FORCES] = []
-
-        def hook(mbs_, t, newton_it, discontinuous_it):
-            for update in updates:
-                update()
-
-        mbs.SetPreNewtonResidualUserFunction(hook)
-    return updates
+    return add_force_object(mbs, nodes, sizes, mass, force, sparse_jacobian, name)
 
 
 class ReducedGroup:

@@ -21,22 +21,12 @@ from pathlib import Path
 import exudyn as exu
 import numpy as np
 
-from common import runio
+from common import exuforces, runio
 
 _CUR, _INI = exu.ConfigurationType.Current, exu.ConfigurationType.Initial
 STATE_PARTS = ("ode2", "ode2_t", "ode1", "ae", "data")
 #: Exudyn's integrators that call a PreNewtonResidual user function (before each Newton residual)
 IMPLICIT = (exu.DynamicSolverType.GeneralizedAlpha, exu.DynamicSolverType.TrapezoidalIndex2)
-
-
-def pre_residual(mbs):
-    """``mbs``'s PreNewtonResidual user function ``f(mbs, t, newton_it, discontinuous_it)``, or None.
-
-    The dynamic-level bearings compute their forces in it (``bearing_udf.element``).  Exudyn runs
-    it before every Newton residual, but not before a solver's initial accelerations nor before a
-    residual asked for outside a solve: :func:`solve` and ``model.settle`` run it themselves there."""
-    uf = mbs.GetPreNewtonResidualUserFunction()
-    return uf["function"] if isinstance(uf, dict) else None
 
 
 class CheckpointError(RuntimeError):
@@ -96,10 +86,9 @@ def solve(mbs, ss, step: float, end_time: float, cp: Checkpointing | None, recor
     model takes from the time outside its state (loads set per step); ``solver_type`` Exudyn's
     integrator.  Returns False if the solver failed or the recorder found a divergence.
     """
-    hook = pre_residual(mbs)
-    if hook is not None and solver_type not in IMPLICIT:
+    if exuforces.needs_implicit(mbs) and solver_type not in IMPLICIT:
         raise ValueError(f"solver_type = {solver_type}: this system computes forces in its PreNewtonResidual user "
-                         f"function, which only an implicit integrator calls; allowed {IMPLICIT}")
+                         f"function (common.exuforces), which only an implicit integrator calls; allowed {IMPLICIT}")
     every = cp.every if cp is not None and cp.every > 0 else end_time
     t = 0.0
     if cp is not None and cp.resume and cp.path is not None and cp.path.exists():
@@ -116,8 +105,7 @@ def solve(mbs, ss, step: float, end_time: float, cp: Checkpointing | None, recor
             mbs.systemData.SetTime(t, _INI)
         if on_start is not None:
             on_start(t)
-        if hook is not None:
-            hook(mbs, t, 0, 0)              # forces of the start state, for the initial accelerations
+        exuforces.refresh(mbs)              # forces of the start state, for the initial accelerations
         ti.startTime, ti.endTime = t, t_end
         ti.numberOfSteps = max(1, int(round((t_end - t) / step)))
         exu.config.suppressWarnings = t > 0.0  # Exudyn's warnings once per run, not once per segment

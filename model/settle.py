@@ -11,7 +11,7 @@ from __future__ import annotations
 import exudyn as exu
 import numpy as np
 
-from .segments import pre_residual
+from common import exuforces
 
 #: forward-difference step of the settling Jacobian [m or rad per coordinate]
 STEP = 1e-8
@@ -37,12 +37,10 @@ def settle(mbs, idx, iterations: int = 20, rtol: float = 1e-6) -> tuple[np.ndarr
     solver.InitializeSolver(mbs, ss)
     sd, cur = mbs.systemData, exu.ConfigurationType.Current
     q = np.array(sd.GetODE2Coordinates(cur))
-    hook = pre_residual(mbs)
 
     def residual(x):
         sd.SetODE2Coordinates(x.tolist(), cur)
-        if hook is not None:               # forces that the system computes before a Newton residual
-            hook(mbs, 0.0, 0, 0)
+        exuforces.refresh(mbs)             # forces that the system computes before a Newton residual
         solver.ComputeODE2RHS(mbs)
         return np.asarray(solver.GetSystemResidual())[idx].copy()
 

@@ -15,6 +15,8 @@ from dataclasses import dataclass
 import exudyn as exu
 import numpy as np
 
+from common import exuforces
+
 from .settle import settle_nodes
 from .vehicle import build
 from .vehicle_flex import flexible_bodies
@@ -112,6 +114,7 @@ def simulate(sc: VehicleScenario, bearing="joint", end_time: float | None = None
     if tweak is not None:
         tweak(s)
     t0 = time.perf_counter()
+    exuforces.refresh(mbs)          # the wheel-rail forces of the start state, for the initial accelerations
     mbs.SolveDynamic(s, solverType=exu.DynamicSolverType.GeneralizedAlpha)
     wall = time.perf_counter() - t0
     a = {k: np.asarray(v, float) for k, v in rec.items()}

@@ -4,11 +4,12 @@ never meets the singularity), running along x, with its own moving track masses 
 NodeGenericODE2 of 9 coordinates following the wheelset) and the rail irregularity sampled at the wheelset's
 position x(t) (:mod:`track.rail_irregularity`).
 
-The two wheel-rail contacts of a wheelset are one ObjectGenericODE2 on the nodes [wheelset, track] whose
-forceUserFunction returns the generalized forces of :func:`track.wheelrail_nb.wheel_contact` (compiled; the same
-model as :func:`track.wheelrail.wheel_force`) on the 6 + 9 coordinates: F on the position, G^T Mc on the angles
-(omega = G th_dot, global), ``gen`` on the rails; its jacobianUserFunction differentiates them (forward
-differences, compiled).  The track masses themselves are a second ObjectGenericODE2 with (M, K, C).
+The two wheel-rail contacts of a wheelset are one ObjectGenericODE2 on the nodes [wheelset, track] whose forces
+are the generalized forces of :func:`track.wheelrail_nb.wheel_contact` (compiled; the same model as
+:func:`track.wheelrail.wheel_force`) on the 6 + 9 coordinates: F on the position, G^T Mc on the angles
+(omega = G th_dot, global), ``gen`` on the rails (computed before each Newton residual for four wheelsets'
+60 coordinates, ``common.exuforces``); its jacobianUserFunction differentiates them (forward differences,
+compiled).  The track masses themselves are a second ObjectGenericODE2 with (M, K, C).
 """
 from __future__ import annotations
 
@@ -16,6 +17,8 @@ import exudyn as exu
 import numba
 import numpy as np
 from exudyn.itemInterface import NodeGenericODE2, ObjectGenericODE2
+
+from common.exuforces import add_force_object
 
 from .masses import TrackMasses, matrices
 from .rail_irregularity import RailIrregularity, rail_offsets
@@ -160,7 +163,7 @@ class RollingWheelsetsOnTrack:
     body z axis is the axle (reference rotation Rx(-pi/2) for an axle along y), spinning about it, or a pair of
     such nodes (left, right): the rigid proxies of a flexible wheelset's two treads, each carrying its own wheel's
     contact.  All contacts are one ObjectGenericODE2 on [ws_1 (or its pair), track_1, ws_2, ...] (one Python call
-    per residual)."""
+    per residual; an implicit integrator where they have more than ``common.exuforces.LIST_MAX_COORDINATES``)."""
 
     def __init__(self, mbs, table: ContactTable, track: TrackMasses, ws_nodes, irregularity: RailIrregularity | None = None,
                  fastsim_cells: int = 16, q_tracks=None, names=None):
@@ -208,9 +211,8 @@ class RollingWheelsetsOnTrack:
         nodes = [x for wn, tn in zip(self.ws_nodes, self.track_nodes) for x in (*wn, tn)]
         self._ltg = [(nd, 9 if j == len(wn) else 6) for wn, tn in zip(self.ws_nodes, self.track_nodes)
                      for j, nd in enumerate((*wn, tn))]
-        self.contact_object = mbs.AddObject(ObjectGenericODE2(
-            nodeNumbers=nodes, massMatrix=mass, forceUserFunction=self._uf, jacobianUserFunction=self._uf_jacobian,
-            name="wheelrail"))
+        self.contact_object = add_force_object(mbs, nodes, [c for _, c in self._ltg], mass, self._fill,
+                                               self._sparse_jacobian, "wheelrail")
 
     def _args(self):
         return (self.refs, self.o_r, self.starts, self.Tl, self.Tr, self.grid, self.u_rail, self.mat, self.nx, self.irr_t, self.irr_s,
@@ -221,8 +223,8 @@ class RollingWheelsetsOnTrack:
         all_forces(np.asarray(q, float), np.asarray(qt, float), *self._args(), self._f, self.res)
         return self._f
 
-    def _uf(self, mbs, t, itemNumber, q, q_t):
-        return self.forces(q, q_t)
+    def _fill(self, q, qt, f):
+        all_forces(q, qt, *self._args(), f, self.res)
 
     def jacobian(self, q, qt, f_q: float, f_v: float) -> np.ndarray:
         """Diagonal blocks (n, 21, 21; wheelset k's in the upper left 15 + o_r[k]) of -(f_q df/dq + f_v df/dqt) by
@@ -231,7 +233,7 @@ class RollingWheelsetsOnTrack:
         all_jacobians(np.asarray(q, float), np.asarray(qt, float), *self._args(), float(f_q), float(f_v), self._J)
         return self._J
 
-    def _uf_jacobian(self, mbs, t, itemNumber, q, q_t, f_ode2, f_ode2_t):
+    def _sparse_jacobian(self, q, q_t, f_ode2, f_ode2_t):
         J = self.jacobian(q, q_t, f_ode2, f_ode2_t)
         k, rows, cols = np.nonzero(J)
         mc = exu.MatrixContainer()

@@ -204,20 +204,17 @@ def test_fault_option_selects_the_faulty_element(tmp_path):
 
 def _rig_trajectory(list_max: int, monkeypatch, steps: int = 100) -> np.ndarray:
     """ODE2 coordinates and velocities of the faulty dynamic rig after ``steps`` steps from a
-    load of 0.004 s into the ramp, its element built with ``element.LIST_MAX_COORDINATES = list_max``."""
+    load of 0.004 s into the ramp, its element built with ``exuforces.LIST_MAX_COORDINATES = list_max``."""
     import exudyn as exu
 
-    from bearing_udf import element
-    from model import segments
+    from common import exuforces
 
-    monkeypatch.setattr(element, "LIST_MAX_COORDINATES", list_max)
+    monkeypatch.setattr(exuforces, "LIST_MAX_COORDINATES", list_max)
     mbs = exu.SystemContainer().AddSystem()
     h = rig.build(mbs, golden.scenario("dynamic", True, LEVEL_STEP["dynamic"]))
     mbs.Assemble()
     h["update_loads"](0.004)
-    hook = segments.pre_residual(mbs)
-    if hook is not None:
-        hook(mbs, 0.0, 0, 0)             # as segments.solve does: forces of the start state
+    exuforces.refresh(mbs)               # as segments.solve does: forces of the start state
     ss = exu.SimulationSettings()
     ss.timeIntegration.numberOfSteps, ss.timeIntegration.endTime = steps, steps * LEVEL_STEP["dynamic"]
     ss.timeIntegration.newton.useModifiedNewton = True
@@ -229,9 +226,9 @@ def _rig_trajectory(list_max: int, monkeypatch, steps: int = 100) -> np.ndarray:
 
 
 def test_residual_hook_forces_give_the_trajectory_of_a_force_user_function(monkeypatch):
-    # element._generic_object computes a large object's forces (the dynamic level's 174
-    # coordinates) in the system's PreNewtonResidual user function and hands them over as its
-    # forceVector, instead of a force user function with list arguments: the integrator must see
+    # common.exuforces computes a large object's forces (the dynamic level's 174 coordinates) in
+    # the system's PreNewtonResidual user function and hands them over as its forceVector,
+    # instead of a force user function with list arguments: the integrator must see
     # the same forces in every residual (Newton iterations, step reductions, initial
     # accelerations and the load ramp included), so the trajectories agree to the last bit
     hooked = _rig_trajectory(24, monkeypatch)
