@@ -33,7 +33,7 @@ class Recorder:
 
     def __init__(self, mbs, dt_out: float, q_idx, a_idx=(), check: Callable | None = None,
                  check_every: int = 1, extras: dict | None = None, name: str = "run"):
-        self.mbs, self.dt_out = mbs, dt_out
+        self.mbs, self.sd, self.dt_out = mbs, mbs.systemData, dt_out
         self.q_idx, self.a_idx = np.asarray(q_idx, int), np.asarray(a_idx, int)
         self.check, self.check_every, self.extras, self.name = check, max(1, check_every), extras or {}, name
         self.out = {k: [] for k in ("t", "q", "qd", "acc", *self.extras)}   # outputs not yet taken
@@ -48,11 +48,11 @@ class Recorder:
         """Pre-step user function body; returns False (stop) when the state diverged.  ``t``: its
         time argument, the end time of the coming step."""
         self.steps += 1
-        return self._read(mbs, mbs.systemData.GetTime(_SOS), t, self.check is not None)
+        return self._read(mbs, self.sd.GetTime(_SOS), t, self.check is not None)
 
     def finish(self, mbs) -> None:
         """Record the state a solve ended with (call after ``SolveDynamic``)."""
-        t = mbs.systemData.GetTime(_CUR)
+        t = self.sd.GetTime(_CUR)
         self._read(mbs, t, t, False)
 
     def _read(self, mbs, t_now: float, t_end: float, may_check: bool) -> bool:
