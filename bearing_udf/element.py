@@ -208,7 +208,10 @@ def add_bearing(mbs, bearing: Bearing, marker_outer: int, marker_inner: int, ome
     their own their weight (a ring seated on a body weighs with it, under that body's gravity).
 
     Call before ``mbs.Assemble()``; the markers' reference poses place the rings.  A reduced
-    bearing given a ``group`` joins that group's shared object (:class:`ReducedGroup`).
+    bearing given a ``group`` joins that group's shared object (:class:`ReducedGroup`).  A dynamic
+    bearing (or a group) computes its forces before each Newton residual (``common.exuforces``):
+    solve with an implicit integrator and call ``common.exuforces.refresh(mbs)`` before each
+    ``mbs.SolveDynamic`` (``model.segments.solve`` does both).
     """
     if level not in LEVELS:
         raise ValueError(f"level = {level!r}: allowed {LEVELS}")
