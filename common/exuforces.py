@@ -68,14 +68,11 @@ def add_force_object(mbs, nodes, sizes, mass, force: Callable, jacobian: Callabl
     return obj
 
 
-def refresh(mbs) -> bool:
+def refresh(mbs) -> None:
     """Compute the forces of every object of :func:`add_force_object` that has no force user
-    function at the system's current state (before a residual outside Newton's method); False if
-    ``mbs`` has none."""
-    updates = mbs.sys.get(RESIDUAL_UPDATES, ())
-    for update in updates:
+    function at the system's current state (before a residual outside Newton's method)."""
+    for update in mbs.sys.get(RESIDUAL_UPDATES, ()):
         update()
-    return bool(updates)
 
 
 def needs_implicit(mbs) -> bool:

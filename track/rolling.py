@@ -220,10 +220,11 @@ class RollingWheelsetsOnTrack:
 
     def forces(self, q, qt) -> np.ndarray:
         """Generalized forces (:attr:`size`) for object coordinates q, qt; per-wheel results in :attr:`res`."""
-        all_forces(np.asarray(q, float), np.asarray(qt, float), *self._args(), self._f, self.res)
+        self._fill(np.asarray(q, float), np.asarray(qt, float), self._f)
         return self._f
 
     def _fill(self, q, qt, f):
+        """Fill ``f`` with the generalized forces of object coordinates q, qt (float64 arrays)."""
         all_forces(q, qt, *self._args(), f, self.res)
 
     def jacobian(self, q, qt, f_q: float, f_v: float) -> np.ndarray:
